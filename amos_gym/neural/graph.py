@@ -1,0 +1,243 @@
+"""One network of additive discrete-time neurons (paper Eqs. 1-4), compiled to arrays.
+
+Every module of the controller (CPG, PSN, VRN, motor layer, NP1..NP4) adds named neurons,
+synapses and biases to a single :class:`Network`, as the paper draws the whole controller in
+Figs. 26-28. :meth:`Network.compile` turns the graph into index arrays and linear maps from a
+parameter vector to weights, so that one step of a whole population is a few batched array
+operations (see :class:`amos_gym.neural.runner.NetworkRunner`).
+
+Neuron model (Eq. 1): ``a_i(t+1) = sum_j W_ij o_j(t) + B_i``, output ``o_i = f(a_i)`` with
+``f`` = tanh (Eq. 2), logistic sigmoid (Eq. 4) or identity ("linear"). Input units are linear
+buffers whose output is clamped from outside at each step. All neurons update synchronously.
+
+Synaptic modulation (Eqs. 5-7) is the one multiplicative element and has its own mechanism,
+:class:`Modulation`: the effective weight of a synapse is ``w + g * o_m(t)`` where ``o_m`` is
+the output of a modulator neuron.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+TRANSFERS = ("input", "linear", "tanh", "sigmoid")
+
+
+@dataclass(frozen=True)
+class Ref:
+    """A number of the network: ``scale * params[param] + const`` (``param=None``: a constant)."""
+
+    param: str | None = None
+    scale: float = 1.0
+    const: float = 0.0
+
+    @staticmethod
+    def of(x: Ref | str | float) -> Ref:
+        if isinstance(x, Ref):
+            return x
+        if isinstance(x, str):
+            return Ref(x)
+        return Ref(None, 0.0, float(x))
+
+
+@dataclass(frozen=True)
+class Neuron:
+    name: str
+    transfer: str
+    bias: Ref = field(default_factory=Ref)
+    module: str = ""
+    init: float | None = None  # initial output; None: f(bias)
+
+
+@dataclass(frozen=True)
+class Synapse:
+    pre: str
+    post: str
+    weight: Ref
+    module: str = ""
+
+
+@dataclass(frozen=True)
+class Modulation:
+    """Adds ``gain * o[modulator]`` to the weight of the synapse ``pre -> post``."""
+
+    pre: str
+    post: str
+    modulator: str
+    gain: Ref
+
+
+class Network:
+    """An editable graph of neurons, synapses, biases and modulations."""
+
+    def __init__(self) -> None:
+        self.neurons: dict[str, Neuron] = {}
+        self.synapses: dict[tuple[str, str], Synapse] = {}
+        self.modulations: list[Modulation] = []
+
+    # -- building -------------------------------------------------------------------------
+    def add_neuron(
+        self,
+        name: str,
+        transfer: str,
+        bias: Ref | str | float = 0.0,
+        module: str = "",
+        init: float | None = None,
+    ) -> Neuron:
+        if name in self.neurons:
+            raise ValueError(f"neuron {name!r} already exists")
+        if transfer not in TRANSFERS:
+            raise ValueError(f"unknown transfer {transfer!r} for {name!r}; valid: {TRANSFERS}")
+        n = Neuron(name, transfer, Ref.of(bias), module, init)
+        self.neurons[name] = n
+        return n
+
+    def connect(self, pre: str, post: str, weight: Ref | str | float, module: str = "") -> None:
+        """Add the synapse ``pre -> post`` (replacing an existing one between the same neurons)."""
+        for n in (pre, post):
+            if n not in self.neurons:
+                raise KeyError(f"unknown neuron {n!r}")
+        if self.neurons[post].transfer == "input":
+            raise ValueError(f"{post!r} is an input unit; it cannot receive synapses")
+        self.synapses[(pre, post)] = Synapse(pre, post, Ref.of(weight), module)
+
+    def modulate(self, pre: str, post: str, modulator: str, gain: Ref | str | float) -> None:
+        if (pre, post) not in self.synapses:
+            raise KeyError(f"no synapse {pre!r} -> {post!r} to modulate")
+        if modulator not in self.neurons:
+            raise KeyError(f"unknown modulator neuron {modulator!r}")
+        self.modulations.append(Modulation(pre, post, modulator, Ref.of(gain)))
+
+    def set_transfer(self, name: str, transfer: str, bias: Ref | str | float | None = None) -> None:
+        """Change a neuron's transfer function (e.g. turn an input unit into a computed buffer)."""
+        if transfer not in TRANSFERS:
+            raise ValueError(f"unknown transfer {transfer!r}; valid: {TRANSFERS}")
+        n = self.neurons[name]
+        self.neurons[name] = replace(
+            n, transfer=transfer, bias=n.bias if bias is None else Ref.of(bias)
+        )
+
+    def remove_neuron(self, name: str) -> None:
+        del self.neurons[name]
+        self.synapses = {k: s for k, s in self.synapses.items() if name not in k}
+        self.modulations = [
+            m for m in self.modulations if name not in (m.pre, m.post, m.modulator)
+        ]
+
+    def remove_synapse(self, pre: str, post: str) -> None:
+        del self.synapses[(pre, post)]
+        self.modulations = [m for m in self.modulations if (m.pre, m.post) != (pre, post)]
+
+    def copy(self) -> Network:
+        other = Network()
+        other.neurons = dict(self.neurons)
+        other.synapses = dict(self.synapses)
+        other.modulations = list(self.modulations)
+        return other
+
+    def module_names(self, module: str) -> list[str]:
+        return [n.name for n in self.neurons.values() if n.module == module]
+
+    def params_used(self) -> set[str]:
+        refs: list[Ref] = [n.bias for n in self.neurons.values()]
+        refs += [s.weight for s in self.synapses.values()]
+        refs += [m.gain for m in self.modulations]
+        return {r.param for r in refs if r.param is not None}
+
+    # -- compiling ------------------------------------------------------------------------
+    def compile(self, param_names: Sequence[str], outputs: Sequence[str]) -> CompiledNetwork:
+        """Compile to index arrays and linear maps ``weights = M @ p + c``.
+
+        Neurons are ordered by transfer function (inputs, linear, tanh, sigmoid), and the
+        ``outputs`` are placed, in the given order, at the end of their transfer block so that
+        reading them is a slice when they share one transfer function.
+        """
+        pindex = {p: i for i, p in enumerate(param_names)}
+        missing = self.params_used() - pindex.keys()
+        if missing:
+            raise KeyError(f"network uses parameters not in the parameter set: {sorted(missing)}")
+        for o in outputs:
+            if o not in self.neurons:
+                raise KeyError(f"unknown output neuron {o!r}")
+        out_rank = {o: i for i, o in enumerate(outputs)}
+        names = sorted(
+            self.neurons,
+            key=lambda k: (
+                TRANSFERS.index(self.neurons[k].transfer),
+                k in out_rank,
+                out_rank.get(k, 0),
+            ),
+        )
+        return CompiledNetwork(self, names, pindex, list(outputs))
+
+
+def _linear_map(refs: Iterable[Ref], pindex: dict[str, int]) -> tuple[np.ndarray, np.ndarray]:
+    refs = list(refs)
+    m = np.zeros((len(refs), len(pindex)))
+    c = np.zeros(len(refs))
+    for k, r in enumerate(refs):
+        if r.param is not None:
+            m[k, pindex[r.param]] = r.scale
+        c[k] = r.const
+    return m, c
+
+
+class CompiledNetwork:
+    """The arrays of a compiled :class:`Network`; weights follow linearly from parameters."""
+
+    def __init__(
+        self, net: Network, names: list[str], pindex: dict[str, int], outputs: list[str]
+    ) -> None:
+        self.names = tuple(names)
+        self.index = {k: i for i, k in enumerate(names)}
+        self.n = len(names)
+        self.n_params = len(pindex)
+        transfers = [net.neurons[k].transfer for k in names]
+        bounds = {}
+        for t in TRANSFERS:
+            idx = [i for i, tt in enumerate(transfers) if tt == t]
+            bounds[t] = slice(idx[0], idx[-1] + 1) if idx else slice(0, 0)
+        self.slices = bounds
+        self.n_inputs = bounds["input"].stop
+        self.input_names = self.names[: self.n_inputs]
+        self.output_names = tuple(outputs)
+        out_idx = np.array([self.index[o] for o in outputs], dtype=np.intp)
+        contiguous = len(out_idx) > 0 and np.all(np.diff(out_idx) == 1)
+        self.output_index: slice | np.ndarray = (
+            slice(int(out_idx[0]), int(out_idx[-1]) + 1) if contiguous else out_idx
+        )
+        syns = list(net.synapses.values())
+        self.syn_pre = np.array([self.index[s.pre] for s in syns], dtype=np.intp)
+        self.syn_post = np.array([self.index[s.post] for s in syns], dtype=np.intp)
+        self.syn_map, self.syn_const = _linear_map((s.weight for s in syns), pindex)
+        self.bias_map, self.bias_const = _linear_map((net.neurons[k].bias for k in names), pindex)
+        mods = net.modulations
+        self.mod_pre = np.array([self.index[m.pre] for m in mods], dtype=np.intp)
+        self.mod_post = np.array([self.index[m.post] for m in mods], dtype=np.intp)
+        self.mod_src = np.array([self.index[m.modulator] for m in mods], dtype=np.intp)
+        self.mod_map, self.mod_const = _linear_map((m.gain for m in mods), pindex)
+        init = []
+        for k in names:
+            nrn = net.neurons[k]
+            init.append(np.nan if nrn.init is None else nrn.init)
+        self.init_output = np.array(init)
+        self.transfers = tuple(transfers)
+
+    def weights(self, p: np.ndarray) -> np.ndarray:
+        """Synapse weights, shape (K,) for p of shape (P,), or (B, K) for (B, P)."""
+        return p @ self.syn_map.T + self.syn_const
+
+    def biases(self, p: np.ndarray) -> np.ndarray:
+        return p @ self.bias_map.T + self.bias_const
+
+    def gains(self, p: np.ndarray) -> np.ndarray:
+        return p @ self.mod_map.T + self.mod_const
+
+    def dense_weights(self, p: np.ndarray) -> np.ndarray:
+        """Dense weight matrix ``W[..., post, pre]`` over all neurons."""
+        w = self.weights(p)
+        out = np.zeros((*w.shape[:-1], self.n, self.n))
+        out[..., self.syn_post, self.syn_pre] = w
+        return out

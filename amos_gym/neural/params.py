@@ -1,0 +1,254 @@
+"""Every number of the controller by name, with its default, bounds, module group and source.
+
+A :class:`ParameterSet` is what the networks compile against and what evolution searches:
+``to_vector(groups)`` / ``from_vector(x, groups)`` convert a chosen subset of module groups to
+and from a flat vector, and ``stack`` turns a population of such vectors into full parameter
+rows, one per individual. JSON files of named values (``amos-gym/params-v1``) are the
+exchange format between evolution, policies and benchmarks.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+FORMAT = "amos-gym/params-v1"
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One named number. ``source``: "paper", "lineage" (the AMOSII code line), "derived",
+    "trained" (computed by this project) or "chosen" (this project's choice, see ``doc``)."""
+
+    name: str
+    default: float
+    low: float
+    high: float
+    source: str
+    doc: str
+
+    @property
+    def group(self) -> str:
+        return self.name.split(".", 1)[0]
+
+
+def _p(name: str, default: float, low: float, high: float, source: str, doc: str) -> Parameter:
+    return Parameter(name, float(default), float(low), float(high), source, doc)
+
+
+def _np3_trained() -> dict[str, float]:
+    text = resources.files("amos_gym.data").joinpath("np3_weights.json").read_text()
+    return {k: float(v) for k, v in json.loads(text)["weights"].items()}
+
+
+NP3_WEIGHT_NAMES = (
+    "np3.w_h1_l2", "np3.w_h1_r2", "np3.b_h1",
+    "np3.w_h2_l2", "np3.w_h2_r2", "np3.b_h2",
+    "np3.w_o_h1", "np3.w_o_h2", "np3.b_o",
+)  # fmt: skip
+
+
+@lru_cache(maxsize=1)
+def default_parameters() -> tuple[Parameter, ...]:
+    """The parameter table of the paper's controller (documented in docs/parameters.md)."""
+    np3 = _np3_trained()
+    table = [
+        # CPG, Sect. 3.1 and Eqs. 5-7. W_ij is the synapse from neuron j to neuron i.
+        _p("cpg.w11", 1.5, 1.0, 2.5, "paper", "H1 self-connection"),
+        _p("cpg.w22", 1.5, 1.0, 2.5, "paper", "H2 self-connection"),
+        _p("cpg.w12", 0.4, 0.0, 1.5, "paper", "H2 -> H1"),
+        _p("cpg.w21", -0.4, -1.5, 0.0, "paper", "H1 -> H2"),
+        _p("cpg.b1", 0.01, -0.1, 0.1, "paper", "H1 bias"),
+        _p("cpg.b2", 0.01, -0.1, 0.1, "paper", "H2 bias"),
+        _p("cpg.mod_w11", 0.5, 0.0, 1.0, "paper", "Eq. 5: gain of o_NP2 on W11"),
+        _p("cpg.mod_w22", 0.5, 0.0, 1.0, "paper", "Eq. 5: gain of o_NP2 on W22"),
+        _p("cpg.mod_w12", 1.0, 0.0, 2.0, "paper", "Eq. 6: gain of o_NP2 on W12"),
+        _p("cpg.mod_w21", -1.0, -2.0, 0.0, "paper", "Eq. 7: gain of o_NP2 on W21"),
+        # PSN, Sect. 3.3.
+        _p("psn.w_h3_i3", -1.0, -3.0, 0.0, "lineage", "I3 -> H3 (H3 is on when I3 = 0)"),
+        _p("psn.b_h3", 1.0, 0.0, 3.0, "lineage", "H3 bias"),
+        _p("psn.w_h4_i3", 1.0, 0.0, 3.0, "lineage", "I3 -> H4"),
+        _p("psn.b_h4", 0.0, -1.0, 1.0, "lineage", "H4 bias"),
+        _p("psn.w_in", 0.5, 0.1, 1.0, "paper", "H1/H2 -> H5..H8"),
+        _p("psn.w_inhib", -5.0, -10.0, -1.0, "paper", "H3/H4 -> H5..H8 inhibition"),
+        _p("psn.w_shift", 0.5, 0.1, 1.0, "paper", "H5..H8 -> H9..H12"),
+        _p("psn.b_shift", 0.5, 0.0, 1.0, "paper", "H9..H12 bias (shifts -1 to 0)"),
+        _p("psn.w_out", 3.0, 1.0, 5.0, "paper", "H9..H12 -> H13, H14"),
+        _p("psn.b_out", -1.35, -3.0, 0.0, "paper", "H13, H14 bias"),
+        # VRN, Sect. 3.2 (one per side; the same numbers for both).
+        _p("vrn.A", 1.7246, 0.5, 3.0, "paper", "h1 (x, y) and h3 (x), h4 (y) weight"),
+        _p("vrn.B", -2.48285, -4.0, -1.0, "paper", "bias of h1..h4"),
+        _p("vrn.C", -1.7246, -3.0, -0.5, "paper", "h2 (x, y) and h3 (y), h4 (x) weight"),
+        _p("vrn.x_gain", 1.75, 0.5, 3.0, "lineage", "H14 -> x (tanh unit)"),
+        _p(
+            "vrn.y_gain", 1.0, 0.2, 5.0, "chosen",
+            "I4/I5 -> y (linear unit). The lineage's 5 (through tanh) saturates y at "
+            "|I| = 0.3 and flattens curve walking (Figs. 11, 15); 1.0 keeps it graded",
+        ),
+        _p("vrn.out_w", 0.5, 0.1, 1.0, "lineage", "h1, h2 (+) and h3, h4 (-) -> output"),
+        # Motor layer, Sect. 3.4 ("chosen intuitively", tuned in simulation).
+        _p("motor.tc_gain", -2.5, -5.0, 0.0, "lineage", "VRN -> TC, times the tripod sign s"),
+        _p("motor.tc_bias", 0.0, -1.0, 1.0, "chosen", "TC bias: no offset"),
+        _p("motor.ctr_gain", 5.0, 0.0, 10.0, "lineage", "H14 -> CTr, times s"),
+        _p("motor.ctr_bias", -0.5, -2.0, 1.0, "lineage", "CTr bias"),
+        _p(
+            "motor.fti_gain", 2.2, 0.0, 6.0, "lineage",
+            "H13 -> FTi, times s and the side sign (left +, right -; paper note 8)",
+        ),
+        _p("motor.fti_bias", -0.5, -2.0, 1.0, "lineage", "FTi bias"),
+        _p(
+            "motor.fti_i2", -5.0, -10.0, 0.0, "chosen",
+            "I2 -> FTi: I2 = 1 holds the FTi joints flexed (Sect. 3.3); from the trial design",
+        ),
+        _p("motor.reflex_tc_front", 10.0, 0.0, 20.0, "lineage", "I1 -> TR1, TL1 (note 7)"),
+        _p("motor.reflex_tc", -10.0, -20.0, 0.0, "lineage", "I1 -> the other TC joints"),
+        _p("motor.reflex_ctr", 10.0, 0.0, 20.0, "lineage", "I1 -> all CTr joints"),
+        _p("motor.reflex_fti", 10.0, 0.0, 20.0, "lineage", "I1 -> all FTi joints"),
+        # NP1, NP2: hysteresis neurons, Eqs. 3-4.
+        _p("np1.w", 7.2, 4.0, 12.0, "paper", "NP1 self-connection"),
+        _p("np1.theta", -6.0, -10.0, -2.0, "paper", "NP1 bias"),
+        _p("np1.c", 6.0, 2.0, 10.0, "paper", "UD -> NP1"),
+        _p("np2.w", 8.6, 4.0, 12.0, "paper", "NP2 self-connection"),
+        _p("np2.theta", -6.0, -10.0, -2.0, "paper", "NP2 bias"),
+        _p("np2.c", 6.0, 2.0, 10.0, "paper", "IR_RP -> NP2"),
+        # NP3: XNOR network with hysteresis inputs, Sect. 6.2.
+        _p("np3.hyst_w", 8.6, 4.0, 12.0, "chosen", "input hysteresis self-weight, as NP2"),
+        _p("np3.hyst_theta", -6.0, -10.0, -2.0, "chosen", "input hysteresis bias, as NP2"),
+        _p("np3.hyst_c", 6.0, 2.0, 10.0, "chosen", "IR_L2/IR_R2 -> input neuron, as NP2"),
+        *(
+            _p(k, np3[k], np3[k] - 10.0, np3[k] + 10.0, "trained",
+               "XNOR weight, backpropagation (lr 0.7), amos_gym/data/np3_weights.json")
+            for k in NP3_WEIGHT_NAMES
+        ),
+        # NP4: minimal recurrent controller, Sect. 6.2.
+        _p("np4.w_in", 7.0, 2.0, 12.0, "paper", "mean IR input -> output neuron"),
+        _p("np4.w_self", 5.4, 2.0, 8.0, "paper", "self-connection"),
+        _p("np4.w_mutual", -3.55, -6.0, 0.0, "paper", "mutual inhibition"),
+        _p("np4.bias", 0.0, -2.0, 1.0, "paper", "bias (0 in the paper; see docs)"),
+    ]  # fmt: skip
+    return tuple(table)
+
+
+class ParameterSet:
+    """Named parameter values over a fixed table of :class:`Parameter` specs."""
+
+    def __init__(
+        self,
+        values: Mapping[str, float] | None = None,
+        specs: Sequence[Parameter] | None = None,
+    ) -> None:
+        self.specs: tuple[Parameter, ...] = tuple(specs or default_parameters())
+        self.names: tuple[str, ...] = tuple(p.name for p in self.specs)
+        self._index = {n: i for i, n in enumerate(self.names)}
+        self.values = np.array([p.default for p in self.specs])
+        for k, v in (values or {}).items():
+            self[k] = v
+
+    # -- mapping access -------------------------------------------------------------------
+    def __getitem__(self, name: str) -> float:
+        return float(self.values[self._lookup(name)])
+
+    def __setitem__(self, name: str, value: float) -> None:
+        v = float(value)
+        if not math.isfinite(v):
+            raise ValueError(f"parameter {name!r} must be finite, got {value!r}")
+        self.values[self._lookup(name)] = v
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._index
+
+    def __len__(self) -> int:
+        return len(self.names)
+
+    def _lookup(self, name: str) -> int:
+        try:
+            return self._index[name]
+        except KeyError:
+            raise KeyError(f"unknown parameter {name!r}; see docs/parameters.md") from None
+
+    def copy(self) -> ParameterSet:
+        other = ParameterSet(specs=self.specs)
+        other.values = self.values.copy()
+        return other
+
+    def to_dict(self) -> dict[str, float]:
+        return {n: float(v) for n, v in zip(self.names, self.values, strict=True)}
+
+    # -- groups and vectors ---------------------------------------------------------------
+    @property
+    def groups(self) -> tuple[str, ...]:
+        return tuple(dict.fromkeys(p.group for p in self.specs))
+
+    def indices(self, groups: Iterable[str] | None = None) -> np.ndarray:
+        if groups is None:
+            return np.arange(len(self.names))
+        groups = [groups] if isinstance(groups, str) else list(groups)
+        unknown = set(groups) - set(self.groups)
+        if unknown:
+            raise ValueError(f"unknown parameter groups {sorted(unknown)}; valid: {self.groups}")
+        return np.array([i for i, p in enumerate(self.specs) if p.group in groups], dtype=int)
+
+    def names_of(self, groups: Iterable[str] | None = None) -> tuple[str, ...]:
+        return tuple(self.names[i] for i in self.indices(groups))
+
+    def bounds(self, groups: Iterable[str] | None = None) -> tuple[np.ndarray, np.ndarray]:
+        idx = self.indices(groups)
+        return (
+            np.array([self.specs[i].low for i in idx]),
+            np.array([self.specs[i].high for i in idx]),
+        )
+
+    def to_vector(self, groups: Iterable[str] | None = None) -> np.ndarray:
+        return self.values[self.indices(groups)].copy()
+
+    def from_vector(self, x: np.ndarray, groups: Iterable[str] | None = None) -> ParameterSet:
+        """A copy with the parameters of ``groups`` replaced by ``x``."""
+        other = self.copy()
+        other.values = self.stack(np.asarray(x, dtype=float)[None], groups)[0]
+        return other
+
+    def stack(self, x: np.ndarray, groups: Iterable[str] | None = None) -> np.ndarray:
+        """Full parameter rows (B, P) from a population ``x`` of shape (B, k) over ``groups``."""
+        idx = self.indices(groups)
+        x = np.asarray(x, dtype=float)
+        if x.ndim != 2 or x.shape[1] != len(idx):
+            raise ValueError(f"expected a population of shape (B, {len(idx)}), got {x.shape}")
+        if not np.all(np.isfinite(x)):
+            raise ValueError("parameter vector contains NaN or inf")
+        rows = np.repeat(self.values[None], len(x), axis=0)
+        rows[:, idx] = x
+        return rows
+
+    # -- JSON -----------------------------------------------------------------------------
+    def to_json(self, path: str | Path | None = None, **meta: object) -> str:
+        text = json.dumps({"format": FORMAT, **meta, "values": self.to_dict()}, indent=2)
+        if path is not None:
+            Path(path).write_text(text + "\n")
+        return text
+
+    @classmethod
+    def from_json(cls, source: str | Path) -> ParameterSet:
+        """Load named values from a JSON file path or string; unknown names are errors."""
+        text = str(source)
+        if not text.lstrip().startswith("{"):
+            text = Path(source).read_text()
+        data = json.loads(text)
+        if data.get("format") != FORMAT:
+            raise ValueError(f"not an {FORMAT} file (format = {data.get('format')!r})")
+        values = data.get("values")
+        if not isinstance(values, dict):
+            raise ValueError("parameter file has no 'values' object")
+        ps = cls()
+        unknown = [k for k in values if k not in ps]
+        if unknown:
+            raise ValueError(f"unknown parameter names in file: {unknown}")
+        for k, v in values.items():
+            ps[k] = v
+        return ps

@@ -1,0 +1,1 @@
+"""ISEE-like evolution of the amos-gym controllers (parameters and structure)."""
