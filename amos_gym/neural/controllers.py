@@ -167,7 +167,8 @@ class SensorDrivenController(_NetworkController):
                     f"sensor mapping: unknown {sorted(unknown)}, missing {sorted(missing)}; "
                     f"expected {SENSOR_NAMES}"
                 )
-            cols = [np.broadcast_to(np.asarray(sensors[n], float), (self.batch,)) for n in SENSOR_NAMES]
+            shape = (self.batch,)
+            cols = [np.broadcast_to(np.asarray(sensors[n], float), shape) for n in SENSOR_NAMES]
             x = np.stack(cols, axis=1)
         else:
             x = np.asarray(sensors, dtype=float)

@@ -50,7 +50,9 @@ def add_np3(net: Network, left: str = "IR_L2", right: str = "IR_R2") -> None:
 
 
 def add_np4(
-    net: Network, left: tuple[str, str] = ("IR_FL", "IR_L1"), right: tuple[str, str] = ("IR_FR", "IR_R1")
+    net: Network,
+    left: tuple[str, str] = ("IR_FL", "IR_L1"),
+    right: tuple[str, str] = ("IR_FR", "IR_R1"),
 ) -> None:
     m = "np4"
     for k, pair in (("I1", left), ("I2", right)):
