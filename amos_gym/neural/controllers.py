@@ -180,10 +180,11 @@ class SensorDrivenController(_NetworkController):
                     f"({self.batch}, {len(SENSOR_NAMES)}) in the order {SENSOR_NAMES}, "
                     f"got {x.shape}"
                 )
-        if not np.all(np.isfinite(x)):
-            bad = [SENSOR_NAMES[j] for j in np.unique(np.argwhere(~np.isfinite(x))[:, 1])]
-            raise ValueError(f"sensor readings contain NaN or inf: {bad}")
-        if np.any((x < 0.0) | (x > 1.0)):
+        if not ((x >= 0.0).all() and (x <= 1.0).all()):  # also false for NaN
+            finite = np.isfinite(x)
+            if not finite.all():
+                bad = [SENSOR_NAMES[j] for j in np.unique(np.argwhere(~finite)[:, 1])]
+                raise ValueError(f"sensor readings contain NaN or inf: {bad}")
             bad = [SENSOR_NAMES[j] for j in np.unique(np.argwhere((x < 0) | (x > 1))[:, 1])]
             raise ValueError(f"sensor readings must lie in [0, 1]: {bad}")
         return x

@@ -60,6 +60,8 @@ def check_inputs(inputs: np.ndarray, batch: int) -> np.ndarray:
         x = np.broadcast_to(x, (batch, 5))
     if x.shape != (batch, 5):
         raise ValueError(f"inputs I1..I5 must have shape (5,) or ({batch}, 5), got {x.shape}")
+    if (x >= INPUT_LOW - 1e-9).all() and (x <= INPUT_HIGH + 1e-9).all():  # false for NaN
+        return x
     if not np.all(np.isfinite(x)):
         raise ValueError("inputs I1..I5 contain NaN or inf")
     bad = (x < INPUT_LOW - 1e-9) | (x > INPUT_HIGH + 1e-9)

@@ -1,4 +1,9 @@
-"""Batched stepping of a compiled network: state of shape (batch, n), batch axis first."""
+"""Batched stepping of a compiled network.
+
+The public state ``o`` has shape (batch, n), batch axis first. Internally the state is kept
+neuron-major, (n, batch), so that each transfer block and each synapse gather is a
+contiguous row operation, which is what makes a population step cheap.
+"""
 
 from __future__ import annotations
 
@@ -20,6 +25,8 @@ class NetworkRunner:
 
     ``params`` is a full parameter vector of shape (P,), shared by the whole batch, or an
     array of shape (batch, P) with one parameter set per individual (a CMA-ES population).
+    Shared parameters step with one dense matrix product; per-individual parameters gather
+    the presynaptic outputs of every synapse and sum them per postsynaptic neuron.
     """
 
     def __init__(self, net: CompiledNetwork, params: np.ndarray, batch: int = 1) -> None:
@@ -36,50 +43,74 @@ class NetworkRunner:
         self.net = net
         self.batch = batch
         self.shared = params.ndim == 1
-        nin = net.n_inputs
-        w = net.dense_weights(params)[..., nin:, :]  # rows: computed neurons only
-        self._wt = w.T.copy() if self.shared else w  # (n, n_comp) or (B, n_comp, n)
-        self._b = net.biases(params)[..., nin:]
-        self._g = net.gains(params)
+        nin, n = net.n_inputs, net.n
+        ncomp = n - nin
+        if self.shared:
+            self._w = net.dense_weights(params)[nin:, :].copy()  # (n_comp, n)
+        else:
+            order = np.argsort(net.syn_post, kind="stable")
+            post = net.syn_post[order]
+            self._pre = net.syn_pre[order]
+            self._wt = np.ascontiguousarray(net.weights(params)[:, order].T)  # (K, B)
+            self._starts = np.r_[0, np.flatnonzero(np.diff(post)) + 1]
+            self._posts = post[self._starts] - nin
+            self._dense_posts = len(self._posts) == ncomp
+        b = net.biases(params)
+        self._b = (b[nin:, None] if self.shared else b[:, nin:].T).copy()  # (n_comp, 1|B)
+        g = net.gains(params)
+        self._g = g[:, None] if self.shared else np.ascontiguousarray(g.T)  # (M, 1|B)
         self._mod = len(net.mod_src) > 0
-        smod = np.zeros((len(net.mod_src), net.n - nin))
-        smod[np.arange(len(net.mod_src)), net.mod_post - nin] = 1.0
-        self._smod = smod
+        self._smod = np.zeros((ncomp, len(net.mod_src)))
+        self._smod[net.mod_post - nin, np.arange(len(net.mod_src))] = 1.0
         sl = net.slices
-        self._tanh = slice(sl["tanh"].start, sl["tanh"].stop)
-        self._sig = slice(sl["sigmoid"].start, sl["sigmoid"].stop)
-        f_bias = net.biases(params) * np.ones((batch, 1))
-        init = np.broadcast_to(net.init_output, (batch, net.n))
-        np.tanh(f_bias[:, self._tanh], out=f_bias[:, self._tanh])
-        _sigmoid_(f_bias[:, self._sig])
-        f_bias[:, :nin] = 0.0
-        self._rest = np.where(np.isnan(init), f_bias, init)
-        self.o = self._rest.copy()
+        self._tanh, self._sig = sl["tanh"], sl["sigmoid"]
+        rest = np.broadcast_to(b[:, None] if self.shared else b.T, (n, batch)).copy()
+        np.tanh(rest[self._tanh], out=rest[self._tanh])
+        _sigmoid_(rest[self._sig])
+        rest[:nin] = 0.0
+        init = net.init_output[:, None]
+        self._rest = np.where(np.isnan(init), rest, init)
+        self._s = self._rest.copy()
+
+    @property
+    def o(self) -> np.ndarray:
+        """The outputs of every neuron, shape (batch, n) (a view of the state)."""
+        return self._s.T
 
     def reset(self, o: np.ndarray | None = None) -> None:
-        self.o = self._rest.copy() if o is None else np.array(o, dtype=float)
+        self._s = self._rest.copy() if o is None else np.array(o, dtype=float).T.copy()
 
     @property
     def rest_state(self) -> np.ndarray:
-        return self._rest.copy()
+        return self._rest.T.copy()
 
     def step(self, u: np.ndarray) -> np.ndarray:
-        """Clamp the inputs to ``u`` (batch, n_inputs), update every neuron once; return o."""
-        o = self.o
+        """Clamp the inputs to ``u`` (batch, n_inputs), update every neuron once.
+
+        Returns the new outputs as a (batch, n) view; it stays valid until the next step.
+        """
+        s = self._s
         nin = self.net.n_inputs
-        o[:, :nin] = u
+        s[:nin] = u.T
         if self.shared:
-            a = o @ self._wt
+            a = self._w @ s
         else:
-            a = np.matmul(self._wt, o[:, :, None])[:, :, 0]
+            p = s[self._pre]
+            p *= self._wt
+            summed = np.add.reduceat(p, self._starts, axis=0)
+            if self._dense_posts:
+                a = summed
+            else:
+                a = np.zeros((self.net.n - nin, self.batch))
+                a[self._posts] = summed
         a += self._b
         if self._mod:
             net = self.net
-            a += (self._g * o[:, net.mod_src] * o[:, net.mod_pre]) @ self._smod
-        new = np.empty_like(o)
-        new[:, :nin] = u
-        new[:, nin:] = a
-        np.tanh(new[:, self._tanh], out=new[:, self._tanh])
-        _sigmoid_(new[:, self._sig])
-        self.o = new
-        return new
+            a += self._smod @ (self._g * s[net.mod_src] * s[net.mod_pre])
+        new = np.empty_like(s)
+        new[:nin] = s[:nin]
+        new[nin:] = a
+        np.tanh(new[self._tanh], out=new[self._tanh])
+        _sigmoid_(new[self._sig])
+        self._s = new
+        return new.T
