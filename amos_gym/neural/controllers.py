@@ -62,6 +62,10 @@ class _NetworkController:
             rng = np.random.default_rng(seed)
             self.runner.o[:, self._cpg] = rng.uniform(-0.2, 0.2, (self.batch, 2))
 
+    def reset_rows(self, rows: np.ndarray) -> None:
+        """Reset only the individuals selected by ``rows`` (e.g. envs whose episode ended)."""
+        self.runner.reset_rows(rows)
+
     def signal(self, name: str) -> np.ndarray:
         """The current output of a named neuron (e.g. ``"H13"``, ``"NP4.o1"``), shape (batch,)."""
         try:

@@ -80,6 +80,10 @@ class NetworkRunner:
     def reset(self, o: np.ndarray | None = None) -> None:
         self._s = self._rest.copy() if o is None else np.array(o, dtype=float).T.copy()
 
+    def reset_rows(self, rows: np.ndarray) -> None:
+        """Put the individuals selected by ``rows`` (a boolean mask or indices) at rest."""
+        self._s[:, rows] = self._rest[:, rows]
+
     @property
     def rest_state(self) -> np.ndarray:
         return self._rest.T.copy()

@@ -1,0 +1,37 @@
+"""The ``amos`` command line: one entry point with a subcommand per job.
+
+Each subcommand lives in its own module and registers itself through ``COMMANDS``:
+a name mapped to ``(module, help)``; the module provides ``add_arguments(parser)`` and
+``run(args) -> int``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+COMMANDS: dict[str, tuple[str, str]] = {
+    "figures": ("amos_gym.commands.figures", "draw the paper's module figures (Figs. 7-10, 18, 20)"),
+    "params": ("amos_gym.commands.params", "print the parameter table or write a JSON file"),
+    "train-np3": ("amos_gym.commands.train_np3", "train the NP3 XNOR network by backpropagation"),
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="amos", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for name, (module, help_text) in COMMANDS.items():
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        importlib.import_module(module).add_arguments(p)
+        p.set_defaults(_module=module)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    return int(importlib.import_module(args._module).run(args) or 0)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,178 @@
+"""The paper's controllers as policies for the amos-gym environments.
+
+Both policies wrap a network-level controller of :mod:`amos_gym.neural` and implement
+Stable-Baselines3's ``predict(obs, state=None, episode_start=None, deterministic=True)``, so
+they run in a plain Gymnasium loop (obs of shape (obs_dim,)), with vectorised envs (obs of
+shape (n_envs, obs_dim): one network row per env, rows reset where ``episode_start`` is set)
+and with ``stable_baselines3.common.evaluation.evaluate_policy``.
+
+The action is the motor-neuron output vector itself (the envs map it onto joint targets).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from amos_gym.neural import LocomotionController, ParameterSet, SensorDrivenController
+from amos_gym.neural.preprocessing import SENSOR_NAMES
+from amos_gym.robots import RobotSpec, get_robot
+
+ParamsArg = ParameterSet | str | Path | Mapping[str, float] | None
+
+
+def load_params(params: ParamsArg) -> ParameterSet:
+    """A ParameterSet from None (the defaults), a ParameterSet, a JSON path or a dict."""
+    if params is None:
+        return ParameterSet()
+    if isinstance(params, ParameterSet):
+        return params
+    if isinstance(params, Mapping):
+        return ParameterSet(params)
+    return ParameterSet.from_json(Path(params))
+
+
+def default_observation_structure(robot: RobotSpec) -> dict[str, slice]:
+    """The leading observation groups of every amos-gym env with default flags."""
+    sizes = {
+        "joint_angles": robot.n_joints,
+        "foot_contacts": robot.n_legs,
+        "ir": len(robot.ir_names),
+        "ud": 1,
+    }
+    out, start = {}, 0
+    for k, n in sizes.items():
+        out[k] = slice(start, start + n)
+        start += n
+    return out
+
+
+class _Policy:
+    controller: LocomotionController | SensorDrivenController
+
+    def __init__(self, robot: str, params: ParamsArg) -> None:
+        self.robot = get_robot(robot)
+        self.params = load_params(params)
+        self.controller = self._make(1)
+
+    def _make(self, batch: int) -> LocomotionController | SensorDrivenController:
+        raise NotImplementedError
+
+    @property
+    def motor_names(self) -> tuple[str, ...]:
+        return self.controller.motor_names
+
+    def reset(self) -> None:
+        self.controller.reset()
+
+    def _batch(self, obs: np.ndarray, episode_start: np.ndarray | None) -> tuple[np.ndarray, bool]:
+        obs = np.asarray(obs, dtype=float)
+        single = obs.ndim == 1
+        obs2 = obs[None] if single else obs
+        if obs2.ndim != 2:
+            raise ValueError(
+                f"observation must have shape (obs_dim,) or (n_envs, obs_dim), got {obs.shape}"
+            )
+        n = obs2.shape[0]
+        if n != self.controller.batch:
+            self.controller = self._make(n)
+        elif episode_start is not None:
+            rows = np.asarray(episode_start, dtype=bool).reshape(-1)
+            if rows.any():
+                self.controller.reset_rows(rows)
+        return obs2, single
+
+    def _act(self, obs2: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    def predict(
+        self,
+        observation: np.ndarray,
+        state: object = None,
+        episode_start: np.ndarray | None = None,
+        deterministic: bool = True,
+    ) -> tuple[np.ndarray, None]:
+        """SB3's policy interface: (actions, None). The controllers are deterministic."""
+        obs2, single = self._batch(observation, episode_start)
+        act = np.asarray(self._act(obs2), dtype=np.float64)
+        return (act[0].copy() if single else act.copy()), None
+
+
+class LocomotionPolicy(_Policy):
+    """Fixed inputs I1..I5 or a Table 1 pattern, at a fixed CPG modulation (o_NP2)."""
+
+    def __init__(
+        self,
+        robot: str = "wd06",
+        pattern: str | None = "forward",
+        inputs: Sequence[float] | np.ndarray | None = None,
+        params: ParamsArg = None,
+        modulation: float = 0.0,
+    ) -> None:
+        if (pattern is None) == (inputs is None):
+            raise ValueError("give exactly one of pattern= or inputs=")
+        self.pattern = pattern
+        self.inputs = None if inputs is None else np.asarray(inputs, dtype=float)
+        self.modulation = float(modulation)
+        super().__init__(robot, params)
+
+    def _make(self, batch: int) -> LocomotionController:
+        c = LocomotionController(self.robot.n_legs, params=self.params, batch=batch, pattern=None)
+        if self.pattern is not None:
+            c.set_pattern(self.pattern)
+        else:
+            c.set_inputs(self.inputs)
+        c.set_modulation(self.modulation)
+        return c
+
+    def set_pattern(self, pattern: str) -> None:
+        self.pattern, self.inputs = pattern, None
+        self.controller.set_pattern(pattern)
+
+    def set_inputs(self, inputs: Sequence[float] | np.ndarray) -> None:
+        self.pattern, self.inputs = None, np.asarray(inputs, dtype=float)
+        self.controller.set_inputs(self.inputs)
+
+    def _act(self, obs2: np.ndarray) -> np.ndarray:
+        return self.controller.step()
+
+
+class SensorDrivenPolicy(_Policy):
+    """NP1..NP4 read the env's IR and UD observations and drive the locomotion network
+    (Fig. 28). ``observation_structure`` locates the ``ir`` and ``ud`` groups; by default the
+    leading groups of an env built with default flags (see :meth:`from_env`)."""
+
+    def __init__(
+        self,
+        robot: str = "wd06",
+        params: ParamsArg = None,
+        observation_structure: Mapping[str, slice] | None = None,
+    ) -> None:
+        spec = get_robot(robot)
+        structure = dict(observation_structure or default_observation_structure(spec))
+        for k in ("ir", "ud"):
+            if k not in structure:
+                raise ValueError(f"the observation has no {k!r} group; the policy needs it")
+        ir = structure["ir"]
+        idx = {f"IR_{n}": ir.start + i for i, n in enumerate(spec.ir_names)}
+        idx["UD"] = structure["ud"].start
+        self._sensor_idx = np.array([idx[n] for n in SENSOR_NAMES])
+        self.observation_structure = structure
+        super().__init__(robot, params)
+
+    @classmethod
+    def from_env(cls, env, params: ParamsArg = None) -> SensorDrivenPolicy:
+        u = env.unwrapped
+        return cls(u.robot.name, params=params, observation_structure=u.observation_structure)
+
+    def _make(self, batch: int) -> SensorDrivenController:
+        return SensorDrivenController(self.robot.n_legs, params=self.params, batch=batch)
+
+    def sensors(self, obs2: np.ndarray) -> np.ndarray:
+        """The sensor vector (batch, 8) in the order of ``SENSOR_NAMES``."""
+        return np.clip(obs2[:, self._sensor_idx], 0.0, 1.0)
+
+    def _act(self, obs2: np.ndarray) -> np.ndarray:
+        return self.controller.step(self.sensors(obs2))
