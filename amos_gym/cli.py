@@ -12,7 +12,10 @@ import importlib
 import sys
 
 COMMANDS: dict[str, tuple[str, str]] = {
-    "figures": ("amos_gym.commands.figures", "draw the paper's module figures (Figs. 7-10, 18, 20)"),
+    "figures": ("amos_gym.commands.figures", "draw the module figures (Figs. 7-10, 18, 20)"),
+    "run": ("amos_gym.commands.run", "walk a robot with a pattern; video and Figs. 12-13 plot"),
+    "demo": ("amos_gym.commands.demo", "the sensor-driven WD06 in an obstacle arena"),
+    "table": ("amos_gym.commands.table", "the behaviour table of the Table 1 actions (markdown)"),
     "params": ("amos_gym.commands.params", "print the parameter table or write a JSON file"),
     "train-np3": ("amos_gym.commands.train_np3", "train the NP3 XNOR network by backpropagation"),
 }

@@ -29,7 +29,8 @@ def parameter_table(ps: ParameterSet | None = None) -> str:
         "|---|---:|---|---|---|",
     ]
     for p, v in zip(ps.specs, ps.values, strict=True):
-        lines.append(f"| `{p.name}` | {v:.6g} | [{p.low:.6g}, {p.high:.6g}] | {p.source} | {p.doc} |")
+        bounds = f"[{p.low:.6g}, {p.high:.6g}]"
+        lines.append(f"| `{p.name}` | {v:.6g} | {bounds} | {p.source} | {p.doc} |")
     return "\n".join(lines) + "\n"
 
 

@@ -1,0 +1,52 @@
+"""``amos demo``: the sensor-driven AMOS-WD06 in an obstacle arena (paper Sect. 7.3).
+
+Writes a video, a figure of the sensors, the preprocessing outputs and the motor signals
+(as in Figs. 23-25) and a plot of the trunk path, and prints where they are.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--robot", default="wd06", help="wd06 or wd08")
+    p.add_argument("--arena", type=int, default=0, help="arena seed")
+    p.add_argument("--seconds", type=float, default=40.0)
+    p.add_argument("--out", default="out/demo", help="output folder")
+    p.add_argument("--params", help="JSON parameter file (amos-gym/params-v1)")
+    p.add_argument("--no-video", action="store_true", help="skip the video")
+
+
+def run(args: argparse.Namespace) -> int:
+    import gymnasium as gym
+
+    import amos_gym  # noqa: F401
+    from amos_gym.control import SensorDrivenPolicy
+    from amos_gym.experiments.record import rollout
+    from amos_gym.plotting import plot_path, plot_sensor_driven
+    from amos_gym.robots import get_robot
+
+    spec = get_robot(args.robot)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    steps = round(args.seconds * 25)
+    env = gym.make(
+        f"Amos{spec.name.upper()}Obstacles-v0",
+        arena_seed=args.arena,
+        render_mode=None if args.no_video else "rgb_array",
+        max_episode_steps=steps + 1,
+    )
+    policy = SensorDrivenPolicy.from_env(env, params=args.params)
+    video = None if args.no_video else out / "demo.mp4"
+    trace = rollout(env, policy, steps, seed=args.arena, video=video, progress=True)
+    env.close()
+    title = f"{spec.title}, sensor-driven control in arena {args.arena} (compare Figs. 23-25)"
+    fig = plot_sensor_driven(trace, out / "demo_signals.png", title=title)
+    path = plot_path(trace, out / "demo_path.png", title=f"{spec.title} path, arena {args.arena}")
+    if video:
+        print(f"video:   {video}")
+    print(f"signals: {fig}")
+    print(f"path:    {path}")
+    return 0

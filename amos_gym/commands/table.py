@@ -1,0 +1,31 @@
+"""``amos table``: the behaviour table of every Table 1 action on a robot, as markdown."""
+
+from __future__ import annotations
+
+import argparse
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--robot", default="wd06", help="wd06 or wd08")
+    p.add_argument("--params", help="JSON parameter file (amos-gym/params-v1)")
+    p.add_argument("--seconds", type=float, default=20.0, help="measured time per action")
+    p.add_argument("--settle", type=float, default=2.0, help="settling time per action")
+    p.add_argument("--no-curves", action="store_true", help="leave out Fig. 15's curves")
+
+
+def run(args: argparse.Namespace) -> int:
+    import amos_gym  # noqa: F401
+    from amos_gym.experiments.behaviour import behaviour_table, check, curve_rows, to_markdown
+    from amos_gym.neural.patterns import ACTIONS
+    from amos_gym.robots import get_robot
+
+    spec = get_robot(args.robot)
+    kw = {"params": args.params, "seconds": args.seconds, "settle": args.settle}
+    rows = behaviour_table(spec.name, **kw)
+    if not args.no_curves:
+        rows += curve_rows(spec.name, **kw)
+    print(f"### {spec.title}: {args.seconds:g} s per action after {args.settle:g} s settling\n")
+    print(to_markdown(rows))
+    fwd = next(r.vx for r in rows if r.action == "forward")
+    fails = [f for r in rows if r.action in ACTIONS for f in check(r, fwd)]
+    return 1 if fails else 0
