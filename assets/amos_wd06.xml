@@ -16,7 +16,7 @@
   <option timestep="0.005" integrator="implicitfast"/>
   <default>
     <default class="wd06">
-      <joint damping="0.375" armature="0.002"/>
+      <joint damping="0.1875" armature="0.002"/>
       <position kp="6.0" forcerange="-1.5 1.5" inheritrange="1"/>
       <site group="4" rgba="0.9 0.2 0.2 1"/>
       <default class="TC_R">
@@ -40,7 +40,7 @@
         <position kp="100" forcerange="-3 3" inheritrange="1"/>
       </default>
       <default class="tail">
-        <joint damping="0.375" armature="0.002"/>
+        <joint damping="0.1875" armature="0.002"/>
         <position kp="6" forcerange="-1.5 1.5" inheritrange="1"/>
       </default>
       <default class="visual">
