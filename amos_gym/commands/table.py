@@ -11,6 +11,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seconds", type=float, default=20.0, help="measured time per action")
     p.add_argument("--settle", type=float, default=2.0, help="settling time per action")
     p.add_argument("--no-curves", action="store_true", help="leave out Fig. 15's curves")
+    p.add_argument("--plane", metavar="PNG", help="also map the (I4, I5) plane (Fig. 11) here")
+    p.add_argument("--plane-grid", type=int, default=9, help="grid points per axis")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -26,6 +28,12 @@ def run(args: argparse.Namespace) -> int:
         rows += curve_rows(spec.name, **kw)
     print(f"### {spec.title}: {args.seconds:g} s per action after {args.settle:g} s settling\n")
     print(to_markdown(rows))
+    if args.plane:
+        from amos_gym.experiments.behaviour import input_plane, plot_input_plane
+
+        plane = input_plane(spec.name, n=args.plane_grid, params=args.params)
+        title = f"{spec.title}: Fig. 11, the (I4, I5) plane (I1 = 0, I2 = 1, I3 = 1)"
+        print(f"plane: {plot_input_plane(plane, args.plane, title=title)}")
     fwd = next(r.vx for r in rows if r.action == "forward")
     fails = [f for r in rows if r.action in ACTIONS for f in check(r, fwd)]
     return 1 if fails else 0

@@ -185,3 +185,50 @@ def to_markdown(rows: list[BehaviourRow]) -> str:
 
 def as_dicts(rows: list[BehaviourRow]) -> list[dict]:
     return [asdict(r) for r in rows]
+
+
+def input_plane(
+    robot: str, n: int = 9, params: ParamsArg = None, seconds: float = 8.0, settle: float = 2.0
+) -> dict[str, np.ndarray]:
+    """Fig. 11: the (I4, I5) plane on an n x n grid (I1 = 0, I2 = 1, I3 = 1).
+
+    Returns the grid values and, per cell, vx, vy (cm/s) and the yaw rate (deg/s).
+    """
+    vals = np.linspace(-1.0, 1.0, n)
+    out = {k: np.zeros((n, n)) for k in ("vx", "vy", "yaw_rate")}
+    for i, i4 in enumerate(vals):
+        for j, i5 in enumerate(vals):
+            r = measure(robot, inputs=np.array([0, 1, 1, i4, i5]), params=params,
+                        seconds=seconds, settle=settle)
+            out["vx"][i, j], out["vy"][i, j], out["yaw_rate"][i, j] = r.vx, r.vy, r.yaw_rate
+    out["I4"] = vals
+    out["I5"] = vals
+    return out
+
+
+def plot_input_plane(plane: dict[str, np.ndarray], path, title: str = ""):
+    """Fig. 11 analogue: forward speed and yaw rate over the (I4, I5) plane."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.8))
+    ext = (plane["I5"][0], plane["I5"][-1], plane["I4"][0], plane["I4"][-1])
+    for ax, key, label, cmap in (
+        (axes[0], "vx", "forward speed vx (cm/s)", "RdBu_r"),
+        (axes[1], "yaw_rate", "yaw rate (deg/s, + = left)", "PuOr_r"),
+    ):
+        z = plane[key]
+        lim = float(np.abs(z).max()) or 1.0
+        im = ax.imshow(z, origin="lower", extent=ext, cmap=cmap, vmin=-lim, vmax=lim)
+        ax.plot([-1, 1], [-1, 1], "k--", lw=0.8)
+        ax.set_xlabel("I5 (right VRN)")
+        ax.set_ylabel("I4 (left VRN)")
+        ax.set_title(label)
+        fig.colorbar(im, ax=ax, shrink=0.85)
+    fig.suptitle(title or "Fig. 11: the (I4, I5) input plane (I1 = 0, I2 = 1, I3 = 1)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
