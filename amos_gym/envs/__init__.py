@@ -1,0 +1,48 @@
+"""Gymnasium environments of AMOS-WD06 and AMOS-WD08.
+
+``register_envs()`` (called on ``import amos_gym``) registers, for each robot ``WD06`` / ``WD08``:
+
+==========================  ==========================================  ==========  ========
+id                          task (class)                                max steps   seconds
+==========================  ==========================================  ==========  ========
+``AmosWD06-v0``             walking after a command (``AmosWalkEnv``)   1000        40
+``AmosWD06Obstacles-v0``    seeded obstacle arenas (``AmosObstaclesEnv``) 1500      60
+``AmosWD06Escape-v0``       pursuer from behind (``AmosEscapeEnv``)     750         30
+``AmosWD06Reflex-v0``       turned upside down (``AmosReflexEnv``)      500         20
+==========================  ==========================================  ==========  ========
+
+and the same with ``WD08``. Control runs at 25 Hz (dt = 0.04 s).
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+
+#: Registered ids -> (entry point, max_episode_steps).
+TASKS: dict[str, tuple[str, int]] = {
+    "": ("amos_gym.envs.walk:AmosWalkEnv", 1000),
+    "Obstacles": ("amos_gym.envs.obstacles:AmosObstaclesEnv", 1500),
+    "Escape": ("amos_gym.envs.escape:AmosEscapeEnv", 750),
+    "Reflex": ("amos_gym.envs.reflex:AmosReflexEnv", 500),
+}
+ROBOTS: tuple[str, ...] = ("wd06", "wd08")
+
+
+def env_ids() -> list[str]:
+    """Every registered id, e.g. ``AmosWD06-v0``."""
+    return [f"Amos{r.upper()}{task}-v0" for task in TASKS for r in ROBOTS]
+
+
+def register_envs() -> None:
+    """Register the environment ids with Gymnasium (idempotent)."""
+    for task, (entry_point, steps) in TASKS.items():
+        for robot in ROBOTS:
+            env_id = f"Amos{robot.upper()}{task}-v0"
+            if env_id in gym.registry:
+                continue
+            gym.register(
+                id=env_id,
+                entry_point=entry_point,
+                max_episode_steps=steps,
+                kwargs={"robot": robot},
+            )

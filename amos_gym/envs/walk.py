@@ -1,0 +1,233 @@
+"""Walking on flat ground: ``AmosWD06-v0`` and ``AmosWD08-v0``."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from gymnasium import utils
+
+from amos_gym.envs.base import AmosEnv
+
+#: Nominal forward speed (m/s): the paper's normal walking speed of AMOS-WD06 is 6.5 cm/s.
+NOMINAL_SPEED = 0.06
+#: Nominal lateral speed (m/s) of LaR / LaL.
+LATERAL_SPEED = 0.06
+#: Speed along each axis (m/s) of the diagonal patterns FDiR, BDiR, FDiL, BDiL.
+DIAGONAL_SPEED = 0.05
+#: Nominal spot-turning rate (rad/s): 20 deg/s.
+NOMINAL_YAW_RATE = math.radians(20.0)
+
+#: Table 1 walking patterns -> target (vx, vy, yaw_rate) in the trunk's heading frame
+#: (x forward, y left, yaw counter-clockwise). ``reflex`` and ``marching`` stand still.
+COMMANDS: dict[str, tuple[float, float, float]] = {
+    "forward": (NOMINAL_SPEED, 0.0, 0.0),
+    "backward": (-NOMINAL_SPEED, 0.0, 0.0),
+    "turn_right": (0.0, 0.0, -NOMINAL_YAW_RATE),
+    "turn_left": (0.0, 0.0, NOMINAL_YAW_RATE),
+    "marching": (0.0, 0.0, 0.0),
+    "fdir": (DIAGONAL_SPEED, -DIAGONAL_SPEED, 0.0),
+    "bdir": (-DIAGONAL_SPEED, -DIAGONAL_SPEED, 0.0),
+    "lar": (0.0, -LATERAL_SPEED, 0.0),
+    "fdil": (DIAGONAL_SPEED, DIAGONAL_SPEED, 0.0),
+    "bdil": (-DIAGONAL_SPEED, DIAGONAL_SPEED, 0.0),
+    "lal": (0.0, LATERAL_SPEED, 0.0),
+    "reflex": (0.0, 0.0, 0.0),
+}
+#: Bound of each command component (m/s, rad/s), also the observation bound.
+COMMAND_BOUND = 5.0
+#: Patterns drawn by ``command="random"`` (every locomotion pattern; not ``reflex``).
+RANDOM_COMMANDS: tuple[str, ...] = tuple(k for k in COMMANDS if k != "reflex")
+
+
+def command_target(command: str | tuple[float, float, float]) -> tuple[float, float, float]:
+    """Target (vx, vy, yaw_rate) of a Table 1 pattern name or of an explicit triple."""
+    if isinstance(command, str):
+        key = command.lower()
+        if key not in COMMANDS:
+            raise ValueError(
+                f"unknown command {command!r}; valid: {', '.join(COMMANDS)}, 'random' "
+                "or a (vx, vy, yaw_rate) tuple"
+            )
+        return COMMANDS[key]
+    t = tuple(float(v) for v in command)
+    if len(t) != 3 or not all(abs(v) <= COMMAND_BOUND for v in t):
+        raise ValueError(
+            f"command tuple must be 3 numbers (vx, vy, yaw_rate) within +-{COMMAND_BOUND}, "
+            f"got {command}"
+        )
+    return t  # type: ignore[return-value]
+
+
+class AmosWalkEnv(AmosEnv):
+    r"""AMOS-WD06 / AMOS-WD08 walking on flat ground after a commanded velocity.
+
+    ## Description
+    The walking machines of Manoonpong et al. (AMOS-WD06: 6 legs, backbone joint BJ, 2-DOF tail;
+    AMOS-WD08: 8 legs) walk on a plane. The command is one of the paper's Table 1 walking
+    patterns, or any target velocity, and the reward tracks it.
+
+    ## Action Space
+    ``Box(-1, 1, (n,), float32)``: one motor-neuron output per leg joint, in the contract's motor
+    order ``TR1, CR1, FR1, TR2, CR2, FR2, ..., TL1, CL1, FL1, ...`` (names in
+    ``env.unwrapped.action_names``); n = 18 (WD06) or 24 (WD08), plus ``tail_yaw, tail_pitch``
+    with ``drive_tail=True`` (WD06). Each output is mapped by the robot's
+    ``activation_to_target`` onto a joint target (rad) of a position servo; +1 is forward (TC),
+    elevation (CTr) and extension (FTi). Outputs are clipped to [-1, 1]. The backbone BJ is held
+    rigid at its start angle, the tail too unless driven. An action of the wrong shape or with a
+    NaN / inf raises ``ValueError`` saying which.
+
+    ## Observation Space
+    A flat ``Box`` (float64) of the groups below, each optional through its flag;
+    ``env.unwrapped.observation_structure`` maps group name -> slice.
+
+    | group           | size      | content                                                       |
+    |-----------------|-----------|---------------------------------------------------------------|
+    | `joint_angles`  | 18 / 24   | angles normalised by the action mapping to [-1, 1], clipped   |
+    | `foot_contacts` | 6 / 8     | foot touch force / (robot weight / half the legs), in [0, 1]  |
+    | `ir`            | 7         | IR FR, FL, R1, L1, R2, L2, RP in [0, 1] (0: nothing in range) |
+    | `ud`            | 1         | upside-down signal UD in [0, 1] (0 upright, 1 upside down)    |
+    | `orientation`   | 3         | gravity direction in the trunk frame (unit vector)            |
+    | `velocities`    | 6         | trunk linear (m/s) and angular (rad/s) velocity, trunk frame  |
+    | `command`       | 3         | target (vx, vy, yaw_rate), m/s and rad/s                      |
+
+    All groups come from MuJoCo sensors read in one gather (``q_*``, ``contact_*``, ``IR_*``,
+    ``trunk_zaxis`` of the robot model, and ``env_*`` axis, velocimeter and gyro sensors that the
+    env adds at the trunk frame). IR distances become readings through the robot's
+    ``ir_reading``. ``sensor_noise`` adds zero-mean Gaussian noise of that std to IR and UD (then
+    clipped to [0, 1]).
+
+    ## Rewards
+    ``reward = reward_linear + reward_yaw - ctrl_cost - contact_cost`` with, per control step,
+    v = (vx, vy) the trunk's displacement over the step / dt in its heading frame and
+    w the yaw change / dt:
+
+    - ``reward_linear = linear_tracking_weight * exp(-|v - v_cmd|^2 / linear_sigma^2)``
+    - ``reward_yaw = yaw_tracking_weight * exp(-(w - w_cmd)^2 / yaw_sigma^2)``
+    - ``ctrl_cost = ctrl_cost_weight * |action|^2``
+    - ``contact_cost = contact_cost_weight * F_trunk / (m g)``: F_trunk is the normal contact
+      force on the trunk parts (``env_touch_*`` touch sensors that the env adds on box sites
+      around the trunk's collision boxes), so a dragging belly costs and the feet do not
+
+    Table 1 patterns map to (vx, vy, yaw_rate) by ``COMMANDS``: forward / backward
+    +-``NOMINAL_SPEED`` = 0.06 m/s; turn_left / turn_right +-20 deg/s; marching and reflex stand
+    still; LaR / LaL -+0.06 m/s sideways (y is left); the diagonals FDiR, BDiR, FDiL, BDiL
+    0.05 m/s along both axes. ``info`` holds each term (``reward_linear``, ``reward_yaw``,
+    ``reward_ctrl``, ``reward_contact``), the velocities, ``power`` (sum |actuator force *
+    velocity|, W) and ``cost_of_transport`` = power / (m g |v|).
+
+    ## Starting State
+    The model's ``home`` keyframe (else ``qpos0``): trunk at the origin facing +x, servos holding
+    the keyframe angles. Hinge angles get U(-s, s) noise and hinge velocities N(0, s^2), with
+    s = ``reset_noise_scale``. ``command="random"`` draws a pattern from the reset RNG.
+
+    ## Episode End
+    - Termination: the trunk is upside down (UD > 0.75), if ``terminate_when_upside_down``.
+    - Truncation: 1000 steps (40 s) through the registered ``TimeLimit``; a diverged simulation
+      (MuJoCo's NaN / inf / huge-state warning and auto-reset, or a qvel norm above
+      ``max_qvel``) truncates at once with ``info["diverged"] = True``, reward 0 and the last
+      finite observation; ``step`` never raises for it.
+
+    ## Arguments
+    | argument                     | default     | meaning                                        |
+    |------------------------------|-------------|------------------------------------------------|
+    | `robot`                      | `"wd06"`    | `"wd06"` or `"wd08"` (set by the id)           |
+    | `command`                    | `"forward"` | Table 1 name, `"random"` or (vx, vy, yaw_rate) |
+    | `linear_tracking_weight`     | 1.0         | weight of `reward_linear`                      |
+    | `yaw_tracking_weight`        | 0.5         | weight of `reward_yaw`                         |
+    | `linear_sigma`               | 0.05        | m/s, width of the linear tracking kernel       |
+    | `yaw_sigma`                  | 0.35        | rad/s, width of the yaw tracking kernel        |
+    | `include_command`            | True        | add the `command` observation group            |
+    | `xml_file`                   | robot scene | MJCF scene (path, or a file name in assets/)   |
+    | `frame_skip`                 | 8           | physics steps per control step (dt = 0.04 s)   |
+    | `ctrl_cost_weight`           | 0.005       | weight of `ctrl_cost`                          |
+    | `contact_cost_weight`        | 0.05        | weight of `contact_cost`                       |
+    | `reset_noise_scale`          | 0.01        | start-state noise s                            |
+    | `sensor_noise`               | 0.0         | std of Gaussian noise on IR and UD             |
+    | `servo_latency`              | 0           | control steps between an action and its effect |
+    | `drive_tail`                 | False       | add `tail_yaw, tail_pitch` actions (WD06)      |
+    | `include_<group>`            | True        | each observation group (joint_angles, ...)     |
+    | `terminate_when_upside_down` | True        | terminate when UD > 0.75                       |
+    | `max_qvel`                   | 1000        | qvel norm above this counts as divergence      |
+    | `render_mode`                | None        | see Rendering                                  |
+    | `width`, `height`            | 640, 480    | frame size                                     |
+    | `camera`                     | `"track"`   | camera name or id; `track` follows the trunk   |
+
+    An unknown argument raises ``TypeError`` naming it.
+
+    ## Rendering
+    ``rgb_array``, ``depth_array`` and ``rgbd_tuple`` render offscreen through MuJoCo's renderer,
+    headless with ``MUJOCO_GL=egl`` (``osmesa`` as the fallback); ``human`` opens a window and
+    needs a display. The default camera ``track`` follows the trunk (added when the model has no
+    camera of that name).
+
+    ## Version History
+    * v0: initial version.
+    """
+
+    def __init__(
+        self,
+        robot: str = "wd06",
+        command: str | tuple[float, float, float] = "forward",
+        linear_tracking_weight: float = 1.0,
+        yaw_tracking_weight: float = 0.5,
+        linear_sigma: float = 0.05,
+        yaw_sigma: float = 0.35,
+        include_command: bool = True,
+        **kwargs: Any,
+    ) -> None:
+        self._random_command = isinstance(command, str) and command.lower() == "random"
+        if not self._random_command:
+            self._command = command_target(command)
+            self.command_name = command.lower() if isinstance(command, str) else "custom"
+        else:
+            self._command = COMMANDS["forward"]
+            self.command_name = "forward"
+        self._w_lin = float(linear_tracking_weight)
+        self._w_yaw = float(yaw_tracking_weight)
+        self._inv_sig_lin2 = 1.0 / float(linear_sigma) ** 2
+        self._inv_sig_yaw2 = 1.0 / float(yaw_sigma) ** 2
+        self._include_command = bool(include_command)
+        AmosEnv.__init__(self, robot=robot, **kwargs)
+        utils.EzPickle.__init__(
+            self,
+            robot=robot,
+            command=command,
+            linear_tracking_weight=linear_tracking_weight,
+            yaw_tracking_weight=yaw_tracking_weight,
+            linear_sigma=linear_sigma,
+            yaw_sigma=yaw_sigma,
+            include_command=include_command,
+            **kwargs,
+        )
+
+    @property
+    def command(self) -> tuple[float, float, float]:
+        """The current target (vx, vy, yaw_rate)."""
+        return self._command
+
+    def _task_obs_groups(self) -> dict[str, tuple[int, float, float]]:
+        return {"command": (3, -COMMAND_BOUND, COMMAND_BOUND)} if self._include_command else {}
+
+    def _task_obs_values(self) -> np.ndarray:
+        return np.array(self._command) if self._include_command else np.zeros(0)
+
+    def _task_reset(self, qpos: np.ndarray, qvel: np.ndarray) -> None:
+        if self._random_command:
+            self.command_name = RANDOM_COMMANDS[int(self.np_random.integers(len(RANDOM_COMMANDS)))]
+            self._command = COMMANDS[self.command_name]
+
+    def _task_info(self) -> dict[str, Any]:
+        return {"command": self._command, "command_name": self.command_name}
+
+    def _task_reward(self, a: np.ndarray, k: dict[str, Any]) -> tuple[float, bool]:
+        cx, cy, cw = self._command
+        ex = k["forward_velocity"] - cx
+        ey = k["lateral_velocity"] - cy
+        ew = k["yaw_rate"] - cw
+        r_lin = self._w_lin * math.exp(-(ex * ex + ey * ey) * self._inv_sig_lin2)
+        r_yaw = self._w_yaw * math.exp(-(ew * ew) * self._inv_sig_yaw2)
+        k["reward_linear"] = r_lin
+        k["reward_yaw"] = r_yaw
+        return r_lin + r_yaw, False
