@@ -382,3 +382,19 @@ def test_bad_input_errors():
         ps.to_vector(["cpgg"])
     with pytest.raises(ValueError, match="unknown parameter names"):
         ParameterSet.from_json('{"format": "amos-gym/params-v1", "values": {"x.y": 1}}')
+
+
+def test_edited_network_runs_in_the_controller():
+    """Structure evolution edits the graph that runs: removing the I2 -> FTi synapses of the
+    left legs releases their FTi oscillation in forward walking."""
+    from amos_gym.neural import build_network
+
+    net, _ = build_network(6)
+    edited = net.copy()
+    for leg in ("L1", "L2", "L3"):
+        edited.remove_synapse("I2", f"F{leg}")
+    m, _ = run(LocomotionController(6, pattern="forward", network=edited), 100)
+    fti_left, fti_right = m[:, 11::3], m[:, 2:9:3]
+    assert np.ptp(fti_left, axis=0).min() > 0.5
+    assert np.all(fti_right < -0.95)
+    assert ("I2", "FL1") in net.synapses  # the original is untouched

@@ -82,7 +82,8 @@ class LocomotionController(_NetworkController):
 
     Driven by a Table 1 pattern (``pattern="forward"``) or by the inputs I1..I5 directly,
     and by the CPG modulation signal ``modulation`` (o_NP2 of Eqs. 5-7, in [0, 1]).
-    Patterns and inputs may be given per individual.
+    Patterns and inputs may be given per individual. ``network`` runs an edited copy of
+    ``build_network(legs)`` (structure evolution); it must keep the motor neurons.
     """
 
     def __init__(
@@ -91,10 +92,11 @@ class LocomotionController(_NetworkController):
         params: ParamsLike = None,
         batch: int = 1,
         pattern: str | Sequence[str] | None = "forward",
+        network: Network | None = None,
     ) -> None:
         leg_layout(legs)  # validates the leg count
         net, motors = build_network(legs, sensor_driven=False)
-        super().__init__(net, motors, params, batch)
+        super().__init__(network or net, motors, params, batch)
         self.legs = legs
         self._u = np.zeros((self.batch, self.compiled.n_inputs))
         self._in = [self.compiled.index[n] for n in INPUT_NAMES]
@@ -148,14 +150,21 @@ class SensorDrivenController(_NetworkController):
     Sensor readings (all in [0, 1], :data:`SENSOR_NAMES`) pass through NP1..NP4, whose
     outputs set I1..I5 and the CPG modulation. ``step`` takes an array of shape (8,) or
     (batch, 8) in the order of ``SENSOR_NAMES``, or a mapping from those names to values.
+    ``network`` runs an edited copy of ``build_network(legs, sensor_driven=True)``.
     """
 
     sensor_names = SENSOR_NAMES
 
-    def __init__(self, legs: int = 6, params: ParamsLike = None, batch: int = 1) -> None:
+    def __init__(
+        self,
+        legs: int = 6,
+        params: ParamsLike = None,
+        batch: int = 1,
+        network: Network | None = None,
+    ) -> None:
         leg_layout(legs)
         net, motors = build_network(legs, sensor_driven=True)
-        super().__init__(net, motors, params, batch)
+        super().__init__(network or net, motors, params, batch)
         self.legs = legs
         self._u = np.zeros((self.batch, self.compiled.n_inputs))
         self._in = np.array([self.compiled.index[n] for n in SENSOR_NAMES])
