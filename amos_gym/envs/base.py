@@ -166,6 +166,7 @@ class AmosEnv(MujocoEnv, utils.EzPickle):
             height=height,
             camera_id=camera_id,
             camera_name=camera_name,
+            visual_options={int(mujoco.mjtVisFlag.mjVIS_RANGEFINDER): False},
         )
         self.metadata = {
             "render_modes": ["human", "rgb_array", "depth_array", "rgbd_tuple"],
@@ -187,7 +188,7 @@ class AmosEnv(MujocoEnv, utils.EzPickle):
             root.add_camera(
                 name=TRACK_CAMERA,
                 mode=mujoco.mjtCamLight.mjCAMLIGHT_TRACKCOM,
-                pos=[-0.9, -0.9, 0.7],
+                pos=[-0.6, -0.6, 0.45],
                 xyaxes=[0.7071, -0.7071, 0.0, 0.38, 0.38, 0.843],
             )
         self._add_env_sensors(spec, root)
