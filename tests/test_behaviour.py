@@ -31,7 +31,7 @@ def test_every_action_moves_in_its_named_direction(table):
 
 
 def test_one_parameter_set_for_both_robots(table):
-    robot, rows = table
+    _, rows = table
     assert [r.action for r in rows] == list(ACTIONS)
     assert rows[0].vx > 3.0  # forward with the same default ParameterSet on both robots
 
@@ -65,7 +65,7 @@ def test_sensor_policy_rows_reset_on_episode_start():
     env = gym.make("AmosWD06Obstacles-v0", arena_seed=1)
     obs, _ = env.reset(seed=1)
     obs2 = np.stack([obs, obs])
-    a0, _ = pol.predict(obs2, episode_start=np.array([True, True]))
+    pol.predict(obs2, episode_start=np.array([True, True]))
     for _ in range(30):
         pol.predict(obs2)
     a1, _ = pol.predict(obs2, episode_start=np.array([True, False]))
