@@ -2,6 +2,9 @@
 
 :mod:`amos_gym.figures.data` computes the data (NumPy only); :mod:`amos_gym.figures.neural`
 draws it with matplotlib. ``draw_all(out_dir)`` writes one PNG per figure.
+
+:mod:`amos_gym.figures.behaviour` (imported on its own; it runs the simulation) reproduces the
+behaviour figures (Figs. 12-16, 21-25) from MuJoCo runs; see ``notebooks/02_behaviours.ipynb``.
 """
 
 from amos_gym.figures.data import (
