@@ -371,3 +371,21 @@ def test_sb3_ppo_smoke() -> None:
     model.learn(total_timesteps=512)
     mean, _ = evaluate_policy(model, Monitor(gym.make("AmosWD06-v0", max_episode_steps=50)), 2)
     assert np.isfinite(mean)
+
+
+def test_place_obstacle_in_robot_frame_is_seen_by_the_right_sensors() -> None:
+    """A scripted scene (paper Figs. 23-25): a box at the front left is seen on the left only."""
+    env = gym.make("AmosWD06Obstacles-v0", arena_seed=0)
+    env.reset(seed=0)
+    u = env.unwrapped
+    ir = u.observation_structure["ir"]
+    names = list(u.robot.ir_names)
+    obs = u.clear_obstacles()
+    assert np.all(obs[ir] == 0.0)
+    obs = u.place_obstacle("BOX_S", 0.27, 0.19)
+    reading = dict(zip(names, obs[ir], strict=True))
+    assert max(reading["FL"], reading["L1"]) > 0.3
+    assert reading["FR"] == reading["R1"] == reading["RP"] == 0.0
+    with pytest.raises(ValueError, match="unknown obstacle kind"):
+        u.place_obstacle("TREE", 0.0, 0.0)
+    env.close()

@@ -23,10 +23,11 @@ class AmosEscapeEnv(AmosEnv):
     r"""AMOS-WD06 / AMOS-WD08 chased by a pursuer that comes from behind and falls back.
 
     ## Description
-    The paper's predator escape (Sect. 6.2, Fig. 22): an object approaching from behind raises
-    the rear IR reading ``IR_RP``; NP2 then speeds up the CPG, and the machine walks away at up
-    to 3.9 times its normal speed. Here the pursuer is a mocap box (``pursuer``; no collisions,
-    seen by the IR rays) on the robot's rear axis, at a gap ``g`` behind the rear IR sensor.
+    The paper's predator escape (Sects. 6.1 and 7.2, Fig. 22): an object approaching from behind
+    raises the rear IR reading ``IR_RP``; NP2 then speeds up the CPG, and the machine walks away
+    at up to 3.9 times its normal speed. Here the pursuer is a mocap box (``pursuer``; no
+    collisions, seen by the IR rays) on the robot's rear axis, at a gap ``g`` behind the rear IR
+    sensor.
 
     Speed profile (all times in s from the episode start, speeds in m/s, world frame):
 
@@ -73,7 +74,7 @@ class AmosEscapeEnv(AmosEnv):
     ## Arguments
     ``distance_weight`` (1.0), ``forward_weight`` (2.0), ``safe_gap`` (0.5 m),
     ``start_time_range`` ((2.0, 6.0) s), ``start_gap`` (0.6 m), ``approach_speed`` (0.15),
-    ``approach_time`` (6.0 s), ``retreat_speed`` (0.08), ``retreat_time`` (6.0 s),
+    ``approach_time`` (10.0 s), ``retreat_speed`` (0.08), ``retreat_time`` (8.0 s),
     ``min_gap`` (0.02 m), and every argument of ``AmosWalkEnv`` except the command ones.
 
     ## Version History
@@ -89,9 +90,9 @@ class AmosEscapeEnv(AmosEnv):
         start_time_range: tuple[float, float] = (2.0, 6.0),
         start_gap: float = 0.6,
         approach_speed: float = 0.15,
-        approach_time: float = 6.0,
+        approach_time: float = 10.0,
         retreat_speed: float = 0.08,
-        retreat_time: float = 6.0,
+        retreat_time: float = 8.0,
         min_gap: float = 0.02,
         **kwargs: Any,
     ) -> None:

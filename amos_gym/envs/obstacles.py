@@ -9,7 +9,16 @@ import mujoco
 import numpy as np
 from gymnasium import utils
 
-from amos_gym.envs.arena import POOL, Arena, add_obstacle_pool, make_arena, pool_mocap_ids
+from amos_gym.envs.arena import (
+    HALF_SIZES,
+    PARK_XY,
+    PARK_Z,
+    POOL,
+    Arena,
+    add_obstacle_pool,
+    make_arena,
+    pool_mocap_ids,
+)
 from amos_gym.envs.base import AmosEnv
 
 
@@ -17,9 +26,10 @@ class AmosObstaclesEnv(AmosEnv):
     r"""AMOS-WD06 / AMOS-WD08 walking among walls, corners, a dead end and boxes.
 
     ## Description
-    The paper's obstacle avoidance test (Sect. 6.3: NP3 and NP4 drive lateral walking, turning
-    and backing away). Each episode puts the robot into an arena of ``arena.make_arena(seed)``:
-    a 3 x 3 m walled square with an inner corner, a U-shaped dead end and 3 to 8 scattered boxes.
+    The paper's obstacle avoidance test (Sects. 6.2 and 7.3: NP3 and NP4 drive lateral walking,
+    turning and backing away). Each episode puts the robot into an arena of
+    ``arena.make_arena(seed)``: a 3 x 3 m walled square with an inner corner, a U-shaped dead
+    end and 3 to 8 scattered boxes.
     The obstacles are mocap bodies of a fixed pool (``arena.POOL``), so one compiled model serves
     every arena; unused ones are parked far away. The arena seed is drawn from the reset RNG, or
     fixed by ``arena_seed`` (constructor) or ``options={"arena_seed": k}`` (reset).
@@ -105,6 +115,47 @@ class AmosObstaclesEnv(AmosEnv):
     def _edit_spec(self, spec: mujoco.MjSpec) -> None:
         add_obstacle_pool(spec)
 
+    # ------------------------------------------------------- scripted scenes
+    def clear_obstacles(self) -> np.ndarray:
+        """Park every pool body (an empty arena); returns the observation of the new scene."""
+        d = self.data
+        for i, mid in enumerate(self._mocap_ids):
+            d.mocap_pos[mid] = (PARK_XY[0] + 2.0 * i, PARK_XY[1], PARK_Z)
+            d.mocap_quat[mid] = (1.0, 0.0, 0.0, 0.0)
+        self._placed: list[int] = []
+        mujoco.mj_forward(self.model, d)
+        return self.observe()
+
+    def place_obstacle(
+        self, kind: str, x: float, y: float, yaw: float = 0.0, frame: str = "robot"
+    ) -> np.ndarray:
+        """Put a free pool body of ``kind`` (``arena.POOL_COUNTS``) on the floor at (x, y, yaw).
+
+        ``frame="robot"``: in the trunk's heading frame now (x forward, y left, yaw relative to
+        the heading); ``"world"``: world coordinates. Returns the observation of the new scene,
+        so scripted situations such as the paper's Figs. 23-25 need no private access.
+        """
+        if kind not in HALF_SIZES:
+            raise ValueError(f"unknown obstacle kind {kind!r}; valid: {tuple(HALF_SIZES)}")
+        if frame not in ("robot", "world"):
+            raise ValueError(f"frame must be 'robot' or 'world', got {frame!r}")
+        placed = getattr(self, "_placed", [])
+        free = [i for i, (_, k) in enumerate(POOL) if k == kind and i not in placed]
+        if not free:
+            raise ValueError(f"no free {kind} body left in the pool")
+        i = free[0]
+        self._placed = [*placed, i]
+        if frame == "robot":
+            x0, y0, h = self.robot_pose()
+            c, s = math.cos(h), math.sin(h)
+            x, y, yaw = x0 + c * x - s * y, y0 + s * x + c * y, h + yaw
+        d = self.data
+        mid = self._mocap_ids[i]
+        d.mocap_pos[mid] = (x, y, HALF_SIZES[kind][2] + 1e-3)
+        d.mocap_quat[mid] = (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
+        mujoco.mj_forward(self.model, d)
+        return self.observe()
+
     def _obstacle_geoms(self) -> list[int]:
         return [self.model.geom(f"{name}_geom").id for name, _ in POOL]
 
@@ -120,6 +171,7 @@ class AmosObstaclesEnv(AmosEnv):
         if seed is None:
             seed = int(self.np_random.integers(2**31 - 1))
         self.arena = make_arena(int(seed), size=self._arena_size)
+        self._placed = []
         self.data.mocap_pos[self._mocap_ids] = self.arena.pos
         self.data.mocap_quat[self._mocap_ids] = self.arena.quat
         x, y, yaw = self.arena.start

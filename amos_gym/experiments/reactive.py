@@ -50,9 +50,9 @@ REFLEX_LATENCY_LIMIT = 1.0
 
 #: The pursuer of the escape test (kwargs of ``AmosEscapeEnv``). It appears 8 s into the
 #: episode 0.6 m behind the rear IR sensor, approaches at 0.15 m/s (world frame) for 10 s,
-#: falls back at 0.08 m/s for 8 s and is then gone. The env's default approach (6 s from 0.6 m)
-#: ends before the pursuer is near enough (7.7 cm, IR_RP = 0.49) to switch NP2 on while the
-#: robot walks at its normal speed, hence the longer approach.
+#: falls back at 0.08 m/s for 8 s and is then gone (the env's defaults, at a fixed start time).
+#: A 6 s approach from 0.6 m (:data:`ESCAPE_ENV_DEFAULTS`) ends before the pursuer is near
+#: enough (7.7 cm, IR_RP = 0.49) to switch NP2 on while the robot walks at its normal speed.
 ESCAPE_ENV_KW: dict[str, Any] = {
     "start_time_range": (8.0, 8.0),
     "start_gap": 0.6,
@@ -62,8 +62,8 @@ ESCAPE_ENV_KW: dict[str, Any] = {
     "retreat_time": 8.0,
 }
 ESCAPE_SECONDS = 30.0
-#: The env's own pursuer defaults (``AmosEscapeEnv``), run once to document why
-#: :data:`ESCAPE_ENV_KW` lengthens the approach.
+#: The env's first pursuer defaults (a 6 s approach), run once to document why the approach
+#: has to last 10 s.
 ESCAPE_ENV_DEFAULTS: dict[str, Any] = {
     "start_time_range": (2.0, 6.0),
     "start_gap": 0.6,

@@ -34,12 +34,10 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 import gymnasium as gym
-import mujoco
 import numpy as np
 
 from amos_gym.control import SensorDrivenPolicy, load_params
 from amos_gym.control.policies import ParamsArg
-from amos_gym.envs.arena import HALF_SIZES, PARK_XY, PARK_Z, POOL, pool_mocap_ids
 from amos_gym.neural import ParameterSet, SensorDrivenController
 from amos_gym.neural.preprocessing import SENSOR_NAMES
 
@@ -481,52 +479,22 @@ def summarise(runs: Sequence[ArenaRun]) -> list[ObstacleSummary]:
 
 # --------------------------------------------------------------------------- scenes
 class Scene:
-    """Places obstacles of the env's mocap pool relative to the robot (a scripted scene).
-
-    The obstacle env only takes seeded arenas (``arena.make_arena``), so a scene parks the
-    whole pool and writes the poses of a few pool bodies itself; ``mj_forward`` then updates the
-    IR rays. The poses are given in the robot's heading frame at the moment of placement
-    (x forward, y left, yaw relative to the heading).
-    """
+    """A scripted scene: an empty arena in which obstacles are placed relative to the robot
+    (the obstacle env's ``clear_obstacles`` / ``place_obstacle``, robot heading frame:
+    x forward, y left, yaw relative to the heading)."""
 
     def __init__(self, env: gym.Env) -> None:
         self.u = env.unwrapped
-        self.ids = pool_mocap_ids(self.u.model)
-        self.used: list[int] = []
 
-    def clear(self) -> None:
-        d = self.u.data
-        for i, mid in enumerate(self.ids):
-            d.mocap_pos[mid] = (PARK_XY[0] + 2.0 * i, PARK_XY[1], PARK_Z)
-            d.mocap_quat[mid] = (1.0, 0.0, 0.0, 0.0)
-        self.used = []
-        mujoco.mj_forward(self.u.model, d)
+    def clear(self) -> np.ndarray:
+        return self.u.clear_obstacles()
 
     def robot_pose(self) -> tuple[float, float, float]:
-        u = self.u
-        q = u.data.qpos[u._qadr : u._qadr + 7]
-        w, x, y, z = q[3:7]
-        yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-        return float(q[0]), float(q[1]), yaw
+        return self.u.robot_pose()
 
-    def place(self, kind: str, x: float, y: float, yaw: float = 0.0) -> None:
+    def place(self, kind: str, x: float, y: float, yaw: float = 0.0) -> np.ndarray:
         """Put one pool body of ``kind`` at (x, y, yaw) in the robot's heading frame."""
-        free = [i for i, (_, k) in enumerate(POOL) if k == kind and i not in self.used]
-        if not free:
-            raise ValueError(f"no free {kind} body left in the pool")
-        i = free[0]
-        self.used.append(i)
-        x0, y0, h = self.robot_pose()
-        c, s = math.cos(h), math.sin(h)
-        d = self.u.data
-        d.mocap_pos[self.ids[i]] = (
-            x0 + c * x - s * y,
-            y0 + s * x + c * y,
-            HALF_SIZES[kind][2] + 1e-3,
-        )
-        a = h + yaw
-        d.mocap_quat[self.ids[i]] = (math.cos(a / 2), 0.0, 0.0, math.sin(a / 2))
-        mujoco.mj_forward(self.u.model, d)
+        return self.u.place_obstacle(kind, x, y, yaw, frame="robot")
 
 
 #: The Fig. 23-25 scenes: obstacles (kind, x, y, yaw) in the robot frame, placed at ``t_place``.
@@ -582,8 +550,7 @@ def scene_trial(
     pol = SensorDrivenPolicy.from_env(env, params=params)
     obs, info = env.reset(seed=seed)
     sc = Scene(env)
-    sc.clear()
-    obs = env.unwrapped._get_obs()
+    obs = sc.clear()
     keys = ("NP3", "NP3.L2", "NP3.R2", "NP4.I1", "NP4.I2", "NP4.o1", "NP4.o2")
     ins = ("I1", "I2", "I3", "I4", "I5")
     sig: dict[str, list[float]] = {k: [] for k in (*keys, *ins)}
@@ -596,10 +563,7 @@ def scene_trial(
     for k in range(n):
         if k == k_place:
             for kind, x, y, yaw in SCENES[scene]["obstacles"]:
-                sc.place(kind, x, y, yaw)
-            u = env.unwrapped
-            u._read_sensors()
-            obs = u._get_obs()
+                obs = sc.place(kind, x, y, yaw)
         a, _ = pol.predict(obs)
         pp = pol.controller.preprocessing()
         sens = pol.sensors(obs[None])[0]
@@ -734,12 +698,9 @@ def gap_trial(
     pol = make_policy(env, controller, **kw)
     obs, info = env.reset(seed=seed)
     sc = Scene(env)
-    sc.clear()
+    obs = sc.clear()
     for ob in layout:
-        sc.place(*ob)
-    u = env.unwrapped
-    u._read_sensors()
-    obs = u._get_obs()
+        obs = sc.place(*ob)
     xy, o1, o2 = [], [], []
     for _ in range(round(seconds / DT)):
         a, _ = pol.predict(obs)

@@ -204,9 +204,9 @@ class PlaceObstacles(gym.Wrapper):
 
         _, info = self.env.reset(**kwargs)
         self._scene = Scene(self.env)
-        self._scene.clear()
+        obs = self._scene.clear()
         self._k = 0
-        return self.env.unwrapped._get_obs(), info
+        return obs, info
 
     def step(self, action: Any):
         if self._k == self.place_step:
