@@ -19,6 +19,15 @@ def _plt():
     return plt
 
 
+def _save(plt, fig, path: str | Path) -> Path:
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def _segments(ax, t: np.ndarray, labels: list[str]) -> None:
     """Shade and name the pattern segments of a run."""
     if not labels or not any(labels):
@@ -62,12 +71,7 @@ def plot_leg_and_gait(tr: Trace, path: str | Path, leg: str = "L1", title: str =
     ax.set_ylabel("stance (gray)")
     ax.set_xlabel("time (s)")
     axes[0].set_title(title or f"(a) joint signals of leg {leg}; (b) gait diagram", pad=16)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, path)
 
 
 def plot_sensor_driven(tr: Trace, path: str | Path, title: str = "") -> Path:
@@ -113,12 +117,7 @@ def plot_sensor_driven(tr: Trace, path: str | Path, title: str = "") -> Path:
     for k, ax in enumerate(axes):
         ax.legend(loc="upper left", fontsize=7, ncol=4, framealpha=0.8)
         ax.set_ylim((-0.05, 1.35) if k in (0, 3) else (-1.15, 1.6))
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, path)
 
 
 def plot_path(tr: Trace, path: str | Path, title: str = "trunk path") -> Path:
@@ -133,7 +132,4 @@ def plot_path(tr: Trace, path: str | Path, title: str = "trunk path") -> Path:
     ax.set_ylabel("y (m)")
     ax.set_title(title)
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return Path(path)
+    return _save(plt, fig, path)

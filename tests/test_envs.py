@@ -270,7 +270,7 @@ def test_reflex_ud_goes_to_one_and_back() -> None:
     env = gym.make("AmosWD06Reflex-v0", flip_time_range=(1.0, 1.0), hold_time_range=(3.0, 3.0))
     u = env.unwrapped
     env.reset(seed=0)
-    posture = reflex_posture(u.joint_names)
+    posture = reflex_posture(u.robot.name)
     ud, flipped = [], []
     for _ in range(int(7.0 / u.dt)):
         obs, _, _, _, info = env.step(posture)

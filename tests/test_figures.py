@@ -142,17 +142,6 @@ def test_key_numbers():
 
 
 # -- the notebook -------------------------------------------------------------------------
-def test_notebook_is_clean_and_runs(monkeypatch):
-    nbformat = pytest.importorskip("nbformat")
-    nbclient = pytest.importorskip("nbclient")
-    nb = nbformat.read(NOTEBOOK, as_version=4)
-    code = [c for c in nb.cells if c.cell_type == "code"]
-    assert code and all(not c.outputs and c.execution_count is None for c in code)
-    monkeypatch.setenv("MPLBACKEND", "Agg")
-    client = nbclient.NotebookClient(
-        nb, timeout=120, kernel_name="python3", resources={"metadata": {"path": str(REPO)}}
-    )
-    client.execute()  # raises CellExecutionError on any error
-    text = "".join(o.get("text", "") for c in nb.cells if c.cell_type == "code" for o in c.outputs)
+def test_notebook_is_clean_and_runs(run_notebook):
+    _, text = run_notebook(NOTEBOOK, timeout=120)
     assert "escape frequency ratio" in text and "NP2: switch on" in text
-    assert not any(o.output_type == "error" for c in code for o in c.outputs)

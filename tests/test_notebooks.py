@@ -111,20 +111,8 @@ def test_pattern_trace_and_scene_wrapper():
         B.summary(tr, "nowhere")
 
 
-def test_behaviour_notebook_is_clean_and_runs(monkeypatch):
-    nbformat = pytest.importorskip("nbformat")
-    nbclient = pytest.importorskip("nbclient")
-    nb = nbformat.read(NOTEBOOK, as_version=4)
-    code = [c for c in nb.cells if c.cell_type == "code"]
-    assert code and all(not c.outputs and c.execution_count is None for c in code)
-    monkeypatch.setenv("MPLBACKEND", "Agg")
-    monkeypatch.setenv("MUJOCO_GL", "egl")
-    client = nbclient.NotebookClient(
-        nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(REPO)}}
-    )
-    client.execute()  # raises CellExecutionError on any error
-    assert not any(o.output_type == "error" for c in code for o in c.outputs)
-    text = "".join(o.get("text", "") for c in code for o in c.outputs)
+def test_behaviour_notebook_is_clean_and_runs(run_notebook):
+    code, text = run_notebook(NOTEBOOK)
     for needle in ("o_NP1 > 0.5 on steps", "o_NP2 > 0.5 on steps", "FDiR", "backward",
                    "notebook run time"):
         assert needle in text, needle

@@ -10,19 +10,13 @@ import numpy as np
 from gymnasium import utils
 
 from amos_gym.envs.base import AmosEnv
+from amos_gym.robots import get_robot
 
 
-def reflex_posture(joint_names: tuple[str, ...] | list[str]) -> np.ndarray:
-    """Activations of the protective posture (paper note 7), in joint order.
-
-    Front TC (R1, L1) fully forward (+1), the other TC fully backward (-1), every CTr at maximum
-    elevation (+1) and every FTi at maximum extension (+1).
-    """
-    out = []
-    for name in joint_names:
-        leg, joint = name.split("_", 1)
-        out.append((1.0 if leg[1:] == "1" else -1.0) if joint == "TC" else 1.0)
-    return np.array(out)
+def reflex_posture(robot: str) -> np.ndarray:
+    """Activations of the protective posture (paper note 7), in motor order; see
+    :attr:`amos_gym.robots.RobotSpec.reflex_activation`."""
+    return get_robot(robot).reflex_activation
 
 
 class AmosReflexEnv(AmosEnv):
@@ -116,7 +110,7 @@ class AmosReflexEnv(AmosEnv):
             terminate_when_upside_down=terminate_when_upside_down,
             **kwargs,
         )
-        self.posture = reflex_posture(self.joint_names)
+        self.posture = self.robot.reflex_activation
         m = self.model
         self._flip_geoms = np.flatnonzero(
             (m.body_rootid[m.geom_bodyid] == self.root_body)

@@ -41,12 +41,8 @@ class BehaviourRow:
 
 
 def reflex_targets(robot: str) -> np.ndarray:
-    """Note 7 in activation units: front TC +1, other TC -1, every CTr and FTi +1."""
-    spec = get_robot(robot)
-    out = []
-    for leg in spec.legs:
-        out += [1.0 if leg.index == 1 else -1.0, 1.0, 1.0]
-    return np.array(out)
+    """Note 7 in activation units (:attr:`RobotSpec.reflex_activation`)."""
+    return get_robot(robot).reflex_activation
 
 
 def measure(

@@ -139,6 +139,13 @@ class RobotSpec:
         return np.array([leg.mirror for leg in self.legs], dtype=float)
 
     @property
+    def reflex_activation(self) -> np.ndarray:
+        """The protective posture of paper note 7 in motor activations, motor order: the front
+        TC joints fully forward (+1), the other TC joints fully backward (-1), every CTr at
+        maximum elevation (+1) and every FTi at maximum extension (+1)."""
+        return np.array([a for leg in self.legs for a in (1.0 if leg.index == 1 else -1.0, 1, 1)])
+
+    @property
     def home_targets(self) -> np.ndarray:
         """Joint targets (rad) of the ``home`` keyframe, in motor order."""
         return self.activation_to_target(self.home_activation)
