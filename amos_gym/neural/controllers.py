@@ -193,7 +193,7 @@ class SensorDrivenController(_NetworkController):
                     f"({self.batch}, {len(SENSOR_NAMES)}) in the order {SENSOR_NAMES}, "
                     f"got {x.shape}"
                 )
-        if not ((x >= 0.0).all() and (x <= 1.0).all()):  # also false for NaN
+        if not (0.0 <= x.min() and x.max() <= 1.0):  # also false for NaN
             finite = np.isfinite(x)
             if not finite.all():
                 bad = [SENSOR_NAMES[j] for j in np.unique(np.argwhere(~finite)[:, 1])]

@@ -46,7 +46,18 @@ class NetworkRunner:
         nin, n = net.n_inputs, net.n
         ncomp = n - nin
         if self.shared:
-            self._w = net.dense_weights(params)[nin:, :].copy()  # (n_comp, n)
+            # One product gives the plain input of every neuron and, stacked below it, the
+            # modulated part per modulator neuron: a = W s + sum_k o_k (G_k s).
+            w = net.dense_weights(params)[nin:, :]  # (n_comp, n)
+            gains = net.gains(params)
+            self._mod_srcs = sorted(set(net.mod_src.tolist()))
+            blocks = [w]
+            for k in self._mod_srcs:
+                g = np.zeros((ncomp, n))
+                sel = net.mod_src == k
+                np.add.at(g, (net.mod_post[sel] - nin, net.mod_pre[sel]), gains[sel])
+                blocks.append(g)
+            self._w = np.ascontiguousarray(np.vstack(blocks))
         else:
             order = np.argsort(net.syn_post, kind="stable")
             post = net.syn_post[order]
@@ -97,7 +108,11 @@ class NetworkRunner:
         nin = self.net.n_inputs
         s[:nin] = u.T
         if self.shared:
-            a = self._w @ s
+            z = self._w @ s
+            nc = self.net.n - nin
+            a = z[:nc]
+            for i, k in enumerate(self._mod_srcs, start=1):
+                a += s[k] * z[i * nc : (i + 1) * nc]
         else:
             p = s[self._pre]
             p *= self._wt
@@ -108,7 +123,7 @@ class NetworkRunner:
                 a = np.zeros((self.net.n - nin, self.batch))
                 a[self._posts] = summed
         a += self._b
-        if self._mod:
+        if self._mod and not self.shared:
             net = self.net
             a += self._smod @ (self._g * s[net.mod_src] * s[net.mod_pre])
         new = np.empty_like(s)
