@@ -120,10 +120,23 @@ def plot_sensor_driven(tr: Trace, path: str | Path, title: str = "") -> Path:
     return _save(plt, fig, path)
 
 
-def plot_path(tr: Trace, path: str | Path, title: str = "trunk path") -> Path:
+def plot_path(
+    tr: Trace,
+    path: str | Path,
+    title: str = "trunk path",
+    footprints: list[tuple[float, float, float, float, float]] | None = None,
+) -> Path:
+    """The trunk path from above, over the obstacles' (x, y, yaw, half_x, half_y)."""
     plt = _plt()
+    from matplotlib.patches import Rectangle
+    from matplotlib.transforms import Affine2D
+
     xy = np.asarray(tr.xy_yaw)[:, :2]
-    fig, ax = plt.subplots(figsize=(5, 5))
+    fig, ax = plt.subplots(figsize=(6, 6))
+    for x, y, yaw, hx, hy in footprints or []:
+        box = Rectangle((-hx, -hy), 2 * hx, 2 * hy, color="0.6")
+        box.set_transform(Affine2D().rotate(yaw).translate(x, y) + ax.transData)
+        ax.add_patch(box)
     ax.plot(xy[:, 0], xy[:, 1], "k-", lw=1)
     ax.plot(*xy[0], "go", label="start")
     ax.plot(*xy[-1], "rs", label="end")

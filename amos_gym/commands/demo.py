@@ -41,10 +41,13 @@ def run(args: argparse.Namespace) -> int:
     policy = SensorDrivenPolicy.from_env(env, params=args.params)
     video = None if args.no_video else out / "demo.mp4"
     trace = rollout(env, policy, steps, seed=args.arena, video=video, progress=True)
+    footprints = env.unwrapped.arena.footprints()
     env.close()
     title = f"{spec.title}, sensor-driven control in arena {args.arena} (compare Figs. 23-25)"
     fig = plot_sensor_driven(trace, out / "demo_signals.png", title=title)
-    path = plot_path(trace, out / "demo_path.png", title=f"{spec.title} path, arena {args.arena}")
+    path = plot_path(
+        trace, out / "demo_path.png", f"{spec.title} path, arena {args.arena}", footprints
+    )
     if video:
         print(f"video:   {video}")
     print(f"signals: {fig}")
