@@ -35,6 +35,8 @@ from matplotlib.figure import Figure
 from amos_gym.control import LocomotionPolicy, SensorDrivenPolicy
 from amos_gym.control.policies import ParamsArg
 from amos_gym.envs.walk import COMMANDS
+from amos_gym.experiments.reactive_obstacles import SCENES as _RO_SCENES
+from amos_gym.experiments.reactive_obstacles import Scene
 from amos_gym.experiments.record import Trace, rollout
 
 #: Steps per pattern segment of :func:`pattern_trace` (6 s at 25 Hz).
@@ -65,15 +67,11 @@ LABELS: dict[str, str] = {
 
 #: Obstacles of the Figs. 23-25 scenes: (pool kind, x, y, yaw) in the robot's heading frame at
 #: the moment of placement (x forward, y left), the step of placement and the run length.
+#: Figs. 23-25: the obstacles of the measured scenes (``reactive_obstacles.SCENES``), with the
+#: paper's timing: put down at ``place_step`` of a run of ``steps``.
 SCENES: dict[str, dict[str, Any]] = {
-    # Fig. 23: a wall along the left side, beside the left middle leg (IR_L2 ~ 1) -> FDiR.
-    "side": {"obstacles": [("WALL", 0.0, 0.16, 0.0)], "place_step": 230, "steps": 400},
-    # Fig. 24: a small box at the front left (IR_L1) -> spot turn to the right, then FDiR.
-    "front_left": {"obstacles": [("BOX_S", 0.27, 0.19, 0.0)], "place_step": 220, "steps": 400},
-    # Fig. 25: a wall put down square ahead, close enough that both front sensors (FL, FR)
-    # cross NP4's switch-on level together -> backward, then a spot turn.
-    "head_on": {"obstacles": [("WALL", 0.20, 0.0, math.pi / 2)], "place_step": 140,
-                "steps": 340},
+    k: {"obstacles": _RO_SCENES[k]["obstacles"], "place_step": place, "steps": steps}
+    for k, place, steps in (("side", 230, 400), ("front_left", 220, 400), ("head_on", 140, 340))
 }
 
 
@@ -200,8 +198,6 @@ class PlaceObstacles(gym.Wrapper):
         self._scene = None
 
     def reset(self, **kwargs: Any):
-        from amos_gym.experiments.reactive_obstacles import Scene
-
         _, info = self.env.reset(**kwargs)
         self._scene = Scene(self.env)
         obs = self._scene.clear()
