@@ -194,8 +194,13 @@ def input_plane(
     out = {k: np.zeros((n, n)) for k in ("vx", "vy", "yaw_rate")}
     for i, i4 in enumerate(vals):
         for j, i5 in enumerate(vals):
-            r = measure(robot, inputs=np.array([0, 1, 1, i4, i5]), params=params,
-                        seconds=seconds, settle=settle)
+            r = measure(
+                robot,
+                inputs=np.array([0, 1, 1, i4, i5]),
+                params=params,
+                seconds=seconds,
+                settle=settle,
+            )
             out["vx"][i, j], out["vy"][i, j], out["yaw_rate"][i, j] = r.vx, r.vy, r.yaw_rate
     out["I4"] = vals
     out["I5"] = vals

@@ -1,21 +1,14 @@
-"""The paper's sensor-driven controller in the loop: reflex, escape, obstacle avoidance (Sect. 7).
+"""The paper's sensor-driven controller in the loop, Sect. 7: the claims and the report.
 
 Each experiment drives an amos-gym env with :class:`~amos_gym.control.SensorDrivenPolicy`
-(Fig. 28: NP1..NP4 -> I1..I5 and the CPG modulation) and measures the claims of Sect. 7:
+(Fig. 28: NP1..NP4 -> I1..I5 and the CPG modulation):
 
-- **Reflex** (Sect. 7.1, Fig. 21, note 7), :func:`reflex_trial`: turned upside down while
-  walking (``AmosWD0xReflex-v0``), the robot takes the protective posture (front TC fully
-  forward, the other TC fully backward, every CTr and FTi at maximum: +-1 in normalised joint
-  units, within :data:`POSTURE_TOL` = 10 % of the range) within 1 s, holds it while upside down
-  and walks on once turned back. The delay chain UD -> NP1 -> I1 -> motor neurons is counted in
-  network steps, and the joints' peak speed during the transition gives the servo's share.
-- **Escape** (Sects. 6.1, 7.2, Fig. 22), :func:`escape_trial`: a pursuer approaches from behind
-  (``AmosWD0xEscape-v0``); NP2 switches the CPG to fast walking, and, as a fixed action pattern,
-  the fast walking lasts past the moment the rear IR reading falls below NP2's switch-on level
-  (~0.49) until it falls below the switch-off level (~0.07).
-- **Obstacle avoidance** (Sects. 6.2, 7.3, Figs. 19-20, 23-25): see
+- reflex (Sect. 7.1, Fig. 21): :mod:`amos_gym.experiments.reactive_reflex`;
+- escape (Sects. 6.1, 7.2, Fig. 22): :mod:`amos_gym.experiments.reactive_escape`;
+- obstacle avoidance (Sects. 6.2, 7.3, Figs. 19-20, 23-25):
   :mod:`amos_gym.experiments.reactive_obstacles`.
 
+This module checks their claims, runs them all (:func:`run_all`) and writes the tables;
 ``python -m amos_gym.experiments.reactive --markdown`` prints ``docs/reactive_results.md``.
 """
 
@@ -25,55 +18,51 @@ import argparse
 import math
 import sys
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 
-from amos_gym.control import SensorDrivenPolicy
-from amos_gym.control.policies import ParamsArg
 from amos_gym.experiments import reactive_obstacles as ro
-from amos_gym.experiments.behaviour import reflex_targets
+from amos_gym.experiments.reactive_escape import (
+    ESCAPE_ENV_DEFAULTS,
+    ESCAPE_ENV_KW,
+    ESCAPE_RATIO_TARGET,
+    ESCAPE_SECONDS,
+    ESCAPE_SKIP_S,
+    PAPER_ESCAPE_SPEED,
+    PAPER_NORMAL_SPEED,
+    EscapeResult,
+    escape_trial,
+)
+from amos_gym.experiments.reactive_reflex import (
+    DT,
+    POSTURE_TOL,
+    REFLEX_LATENCY_LIMIT,
+    ReflexResult,
+    reflex_trial,
+)
+
+__all__ = [
+    "DT",
+    "ESCAPE_ENV_DEFAULTS",
+    "ESCAPE_ENV_KW",
+    "ESCAPE_RATIO_TARGET",
+    "ESCAPE_SECONDS",
+    "PAPER_ESCAPE_SPEED",
+    "PAPER_NORMAL_SPEED",
+    "POSTURE_TOL",
+    "REFLEX_LATENCY_LIMIT",
+    "EscapeResult",
+    "ReflexResult",
+    "Report",
+    "escape_trial",
+    "markdown",
+    "reflex_trial",
+    "run_all",
+    "scene_claims",
+]
 from amos_gym.robots import get_robot
-
-DT = ro.DT
-#: Posture tolerance: 10 % of the normalised joint range [-1, 1].
-POSTURE_TOL = 0.2
-#: Paper (AMOS-WD06 hardware, Sect. 6.1 / 7.2): normal and escape speed, cm/s.
-PAPER_NORMAL_SPEED = 6.5
-PAPER_ESCAPE_SPEED = 25.6
-#: Escape speed-up the issue asks for (the paper has 25.6 / 6.5 = 3.9).
-ESCAPE_RATIO_TARGET = 2.5
-#: Reflex latency limit (s) from the flip to the posture.
-REFLEX_LATENCY_LIMIT = 1.0
-
-#: The pursuer of the escape test (kwargs of ``AmosEscapeEnv``). It appears 8 s into the
-#: episode 0.6 m behind the rear IR sensor, approaches at 0.15 m/s (world frame) for 10 s,
-#: falls back at 0.08 m/s for 8 s and is then gone (the env's defaults, at a fixed start time).
-#: A 6 s approach from 0.6 m (:data:`ESCAPE_ENV_DEFAULTS`) ends before the pursuer is near
-#: enough (7.7 cm, IR_RP = 0.49) to switch NP2 on while the robot walks at its normal speed.
-ESCAPE_ENV_KW: dict[str, Any] = {
-    "start_time_range": (8.0, 8.0),
-    "start_gap": 0.6,
-    "approach_speed": 0.15,
-    "approach_time": 10.0,
-    "retreat_speed": 0.08,
-    "retreat_time": 8.0,
-}
-ESCAPE_SECONDS = 30.0
-#: The env's first pursuer defaults (a 6 s approach), run once to document why the approach
-#: has to last 10 s.
-ESCAPE_ENV_DEFAULTS: dict[str, Any] = {
-    "start_time_range": (2.0, 6.0),
-    "start_gap": 0.6,
-    "approach_speed": 0.15,
-    "approach_time": 6.0,
-    "retreat_speed": 0.08,
-    "retreat_time": 6.0,
-}
-#: Steps skipped after NP2 switches on before the escape speed is averaged (CPG transition).
-ESCAPE_SKIP_S = 0.5
 
 
 def _pct(x: float) -> str:
@@ -82,269 +71,6 @@ def _pct(x: float) -> str:
 
 def _f(x: float, nd: int = 2) -> str:
     return "n/a" if not math.isfinite(x) else f"{x:.{nd}f}"
-
-
-# --------------------------------------------------------------------------- reflex
-@dataclass
-class ReflexResult:
-    """One reflex episode (Fig. 21): walk, turned upside down, turned back, walk on."""
-
-    robot: str
-    seed: int
-    sensor_noise: float
-    flip_time: float  # s, the env turns the robot over at the start of this step
-    unflip_time: float  # s
-    latency: float  # s, flip -> every joint within POSTURE_TOL of the posture
-    chain_np1: int  # network steps from the first UD-high observation to NP1 > 0.5
-    chain_i1: int  # ... to I1 > 0.5
-    chain_motor: int  # ... to every motor output within POSTURE_TOL of the posture
-    hold_fraction: float  # of the upside-down steps with the posture held (latency included)
-    hold_after_reached: float  # of the upside-down steps after the posture was first reached
-    max_error_held: float  # max |q - P| (normalised) while held
-    peak_joint_speed: float  # rad/s, fastest joint during the transition (servo speed)
-    release_steps: int  # network steps from the first UD-low observation to NP1 < 0.5
-    speed_upside: float  # cm/s, mean trunk speed while upside down after the posture is reached
-    speed_before: float  # cm/s, mean forward velocity from 1 s to the flip
-    speed_after: float  # cm/s, mean forward velocity from 2 s after the return to the end
-    displacement_after: float  # m, forward displacement from the return to the end
-
-    def passed(self) -> dict[str, bool]:
-        return {
-            "posture within 1 s": self.latency <= REFLEX_LATENCY_LIMIT,
-            "held while upside down": self.hold_after_reached >= 0.99,
-            "stands still while upside down": self.speed_upside < 1.0,
-            "walks on after the return": self.speed_after >= 0.5 * self.speed_before > 0.0,
-        }
-
-
-def _first(mask: np.ndarray, start: int = 0) -> int:
-    idx = np.flatnonzero(mask[start:])
-    return int(idx[0]) + start if idx.size else -1
-
-
-def reflex_trial(
-    robot: str = "wd06",
-    seed: int = 0,
-    seconds: float = 20.0,
-    sensor_noise: float = 0.0,
-    params: ParamsArg = None,
-    **env_kw: Any,
-) -> ReflexResult:
-    """Run ``AmosWD0xReflex-v0`` with the sensor-driven policy and measure the reflex."""
-    spec = get_robot(robot)
-    env = gym.make(
-        f"Amos{spec.name.upper()}Reflex-v0",
-        max_episode_steps=round(seconds / DT),
-        sensor_noise=sensor_noise,
-        **env_kw,
-    )
-    pol = SensorDrivenPolicy.from_env(env, params=params)
-    obs, info = env.reset(seed=seed)
-    u = env.unwrapped
-    sq, sud = u.observation_structure["joint_angles"], u.observation_structure["ud"]
-    posture = reflex_targets(spec.name)
-    half = 0.5 * (np.asarray(spec.act_high) - np.asarray(spec.act_low))
-    rec: dict[str, list[float]] = {
-        k: []
-        for k in ("ud_obs", "np1", "i1", "act_err", "q_err", "flipped", "v", "speed", "x", "y")
-    }
-    q_prev = obs[sq].copy()
-    qspeed: list[float] = []
-    for _ in range(round(seconds / DT)):
-        rec["ud_obs"].append(float(obs[sud][0]))
-        a, _ = pol.predict(obs)
-        pp = pol.controller.preprocessing()
-        rec["np1"].append(float(pp["NP1"][0]))
-        rec["i1"].append(float(pp["I1"][0]))
-        rec["act_err"].append(float(np.max(np.abs(a - posture))))
-        obs, _, term, trunc, info = env.step(a)
-        q = obs[sq]
-        qspeed.append(float(np.max(np.abs(q - q_prev) * half)) / DT)
-        q_prev = q.copy()
-        rec["q_err"].append(float(np.max(np.abs(q - posture))))
-        rec["flipped"].append(float(info["flipped"]))
-        rec["v"].append(float(info["forward_velocity"]))
-        rec["speed"].append(float(math.hypot(info["x_velocity"], info["y_velocity"])))
-        rec["x"].append(float(info["x_position"]))
-        rec["y"].append(float(info["y_position"]))
-        if term or trunc:
-            break
-    env.close()
-    r = {k: np.asarray(v) for k, v in rec.items()}
-    flipped = r["flipped"] > 0.5
-    k_flip = _first(flipped)  # the step whose pre-step script turned the robot over
-    k_back = _first(~flipped, max(k_flip, 0))
-    if k_flip < 0:
-        raise RuntimeError("the robot was not turned over in this episode; lengthen it")
-    if k_back < 0:
-        k_back = len(flipped)
-    # the observation of step k is fed to the policy at step k + 1
-    k_ud = k_flip + 1
-    held = r["q_err"] <= POSTURE_TOL
-    k_post = _first(held[k_flip:k_back]) + k_flip if held[k_flip:k_back].any() else -1
-    latency = (k_post + 1 - k_flip) * DT if k_post >= 0 else math.inf
-    upside = np.arange(k_flip, k_back)
-    after = np.arange(k_post, k_back) if k_post >= 0 else np.arange(0)
-    n1 = _first(r["np1"] > 0.5, k_ud)
-    i1 = _first(r["i1"] > 0.5, k_ud)
-    mo = _first(r["act_err"] <= POSTURE_TOL, k_ud)
-    rel = _first(r["np1"] < 0.5, k_back + 1) if k_back < len(flipped) else -1
-    speeds = np.asarray(qspeed)
-    k1 = round(1.0 / DT)
-    k2 = min(k_back + round(2.0 / DT), len(flipped))
-    disp = 0.0
-    if k_back < len(flipped):
-        dx = r["x"][-1] - r["x"][k_back - 1]
-        dy = r["y"][-1] - r["y"][k_back - 1]
-        disp = float(math.hypot(dx, dy)) * (1.0 if r["v"][k_back:].mean() >= 0 else -1.0)
-    return ReflexResult(
-        robot=spec.name,
-        seed=int(seed),
-        sensor_noise=float(sensor_noise),
-        flip_time=k_flip * DT,
-        unflip_time=k_back * DT,
-        latency=latency,
-        chain_np1=n1 - k_ud + 1 if n1 >= 0 else -1,
-        chain_i1=i1 - k_ud + 1 if i1 >= 0 else -1,
-        chain_motor=mo - k_ud + 1 if mo >= 0 else -1,
-        hold_fraction=float(held[upside].mean()) if upside.size else math.nan,
-        hold_after_reached=float(held[after].mean()) if after.size else 0.0,
-        max_error_held=float(r["q_err"][after].max()) if after.size else math.nan,
-        peak_joint_speed=float(speeds[k_flip : max(k_post, k_flip) + 1].max()),
-        release_steps=rel - k_back if rel >= 0 else -1,
-        speed_upside=100.0 * float(r["speed"][after].mean()) if after.size else math.nan,
-        speed_before=100.0 * float(r["v"][k1:k_flip].mean()),
-        speed_after=100.0 * float(r["v"][k2:].mean()) if k2 < len(flipped) else math.nan,
-        displacement_after=disp,
-    )
-
-
-# --------------------------------------------------------------------------- escape
-@dataclass
-class EscapeResult:
-    """One escape episode (Fig. 22)."""
-
-    robot: str
-    seed: int
-    sensor_noise: float
-    pursuer: dict[str, Any]
-    body_length: float  # m
-    normal_speed: float  # cm/s, mean forward velocity before the pursuer appears (NP2 < 0.5)
-    escape_speed: float  # cm/s, mean forward velocity while NP2 > 0.5 (after ESCAPE_SKIP_S)
-    peak_escape_speed: float  # cm/s, best 1 s window while NP2 > 0.5
-    np2_on_level: float  # quasi-static switch-on / switch-off readings of NP2
-    np2_off_level: float
-    stimulus_time: float  # s, first IR_RP >= the switch-on level
-    np2_on_time: float  # s, NP2 > 0.5
-    stimulus_drop_time: float  # s, last IR_RP >= the switch-on level while NP2 is on
-    np2_off_time: float  # s, NP2 < 0.5 again
-    reading_at_off: float  # IR_RP at the NP2 switch-off
-    max_reading: float
-    trace: dict[str, list[float]] = field(default_factory=dict, repr=False)
-
-    @property
-    def ratio(self) -> float:
-        return self.escape_speed / self.normal_speed if self.normal_speed > 0 else math.nan
-
-    @property
-    def persistence(self) -> float:
-        """s of fast walking after the stimulus fell below the switch-on level."""
-        return self.np2_off_time - self.stimulus_drop_time
-
-    def passed(self) -> dict[str, bool]:
-        return {
-            f"escape / normal >= {ESCAPE_RATIO_TARGET}": self.ratio >= ESCAPE_RATIO_TARGET,
-            "fast walking outlasts the stimulus": (
-                math.isfinite(self.persistence) and self.persistence >= 0.2
-            ),
-            "NP2 off only below its switch-off level": (
-                math.isfinite(self.reading_at_off) and self.reading_at_off <= self.np2_off_level
-            ),
-        }
-
-
-def escape_trial(
-    robot: str = "wd06",
-    seed: int = 0,
-    seconds: float = ESCAPE_SECONDS,
-    sensor_noise: float = 0.0,
-    params: ParamsArg = None,
-    keep_trace: bool = False,
-    **env_kw: Any,
-) -> EscapeResult:
-    """Run ``AmosWD0xEscape-v0`` (pursuer :data:`ESCAPE_ENV_KW`) and measure the escape."""
-    spec = get_robot(robot)
-    kw = {**ESCAPE_ENV_KW, **env_kw}
-    levels = ro.switch_levels(params)
-    env = gym.make(
-        f"Amos{spec.name.upper()}Escape-v0",
-        max_episode_steps=round(seconds / DT),
-        sensor_noise=sensor_noise,
-        **kw,
-    )
-    pol = SensorDrivenPolicy.from_env(env, params=params)
-    obs, info = env.reset(seed=seed)
-    u = env.unwrapped
-    i_rp = u.observation_structure["ir"].start + list(spec.ir_names).index("RP")
-    rp, np2, v, t, phase = [], [], [], [], []
-    for k in range(round(seconds / DT)):
-        a, _ = pol.predict(obs)
-        rp.append(float(obs[i_rp]))  # the reading NP2 took in at this step
-        np2.append(float(pol.controller.signal("NP2")[0]))
-        obs, _, term, trunc, info = env.step(a)
-        v.append(100.0 * float(info["forward_velocity"]))
-        t.append((k + 1) * DT)
-        phase.append(info["pursuer_phase"])
-        if term or trunc:
-            break
-    env.close()
-    rp_a, np2_a, v_a, t_a = map(np.asarray, (rp, np2, v, t))
-    start = float(info["pursuer_start_time"])
-    k_start = round(start / DT)
-    k1 = round(1.0 / DT)
-    normal = float(v_a[k1:k_start][np2_a[k1:k_start] < 0.5].mean())
-    on = np2_a > 0.5
-    k_on = _first(on)
-    k_stim = _first(rp_a >= levels.np2_on)
-    nan = math.nan
-    if k_on < 0:
-        esc = peak = drop_t = off_t = at_off = nan
-        on_t = nan
-    else:
-        k_off = _first(~on, k_on)
-        if k_off < 0:
-            k_off = len(on)
-        seg = np.arange(k_on + round(ESCAPE_SKIP_S / DT), k_off)
-        esc = float(v_a[seg].mean()) if seg.size else nan
-        w = round(1.0 / DT)
-        vs = v_a[k_on:k_off]
-        peak = float(np.convolve(vs, np.ones(w) / w, mode="valid").max()) if vs.size >= w else nan
-        above = np.flatnonzero(rp_a[k_on:k_off] >= levels.np2_on)
-        drop_t = t_a[k_on + above[-1]] if above.size else nan
-        on_t = float(t_a[k_on])
-        off_t = float(t_a[k_off]) if k_off < len(on) else nan
-        # NP2 at step k_off responded to the reading taken in at that step
-        at_off = float(rp_a[k_off]) if k_off < len(on) else nan
-    trace = {"t": t, "IR_RP": rp, "NP2": np2, "v": v} if keep_trace else {}
-    return EscapeResult(
-        robot=spec.name,
-        seed=int(seed),
-        sensor_noise=float(sensor_noise),
-        pursuer={**kw, "start_time": start},
-        body_length=float(spec.body_length),
-        normal_speed=normal,
-        escape_speed=esc,
-        peak_escape_speed=peak,
-        np2_on_level=levels.np2_on,
-        np2_off_level=levels.np2_off,
-        stimulus_time=float(t_a[k_stim]) if k_stim >= 0 else nan,
-        np2_on_time=on_t,
-        stimulus_drop_time=float(drop_t),
-        np2_off_time=off_t,
-        reading_at_off=at_off,
-        max_reading=float(rp_a.max()),
-        trace=trace,
-    )
 
 
 # --------------------------------------------------------------------------- report
