@@ -17,6 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
+from amos_gym.neural.legs import LEG_COUNTS, Leg, leg_layout
+
 JOINT_KINDS = ("TC", "CTr", "FTi")
 """Joints of one leg, proximal to distal: thoraco-coxal, coxa-trochanteral, femur-tibia."""
 
@@ -40,19 +42,10 @@ def _deg(x: float) -> float:
 
 
 @dataclass(frozen=True)
-class LegSpec:
-    """One leg: its name (``"R1"``), side (``"R"``/``"L"``) and index from the front (1)."""
-
-    name: str
-    side: str
-    index: int
-    group: int
-    """Tripod/tetrapod group ``s``: +1 when (index is odd) XOR (side is left), else -1."""
-
-    @property
-    def mirror(self) -> int:
-        """``side`` factor of the motor layer: +1 for left legs, -1 for right legs."""
-        return 1 if self.side == "L" else -1
+class LegSpec(Leg):
+    """One leg of a robot: the controller's :class:`~amos_gym.neural.legs.Leg` (name ``"R1"``,
+    side, index from the front, tripod/tetrapod ``group`` and the FTi ``mirror``) with the
+    names of its MuJoCo joints and motor neurons."""
 
     @property
     def joint_names(self) -> tuple[str, str, str]:
@@ -60,15 +53,15 @@ class LegSpec:
 
     @property
     def motor_names(self) -> tuple[str, str, str]:
-        return tuple(f"{MOTOR_PREFIX[k]}{self.side}{self.index}" for k in JOINT_KINDS)  # type: ignore[return-value]
+        return tuple(self.motor(MOTOR_PREFIX[k]) for k in JOINT_KINDS)  # type: ignore[return-value]
 
 
 def make_leg(name: str) -> LegSpec:
-    side, index = name[0], int(name[1:])
-    if side not in ("R", "L"):
-        raise ValueError(f"leg name must start with R or L, got {name!r}")
-    group = 1 if ((index % 2 == 1) != (side == "L")) else -1
-    return LegSpec(name=name, side=side, index=index, group=group)
+    """The leg ``name`` (``R1`` .. ``R4``, ``L1`` .. ``L4``) from the controller's layout."""
+    for leg in leg_layout(max(LEG_COUNTS)):
+        if leg.name == name:
+            return LegSpec(**vars(leg))
+    raise ValueError(f"unknown leg {name!r}; legs are R1..R4 and L1..L4")
 
 
 @dataclass(frozen=True, eq=False)
@@ -226,7 +219,7 @@ def ud_signal(zaxis_z):
 
 
 def _legs(n_per_side: int) -> tuple[LegSpec, ...]:
-    return tuple(make_leg(f"{s}{i}") for s in "RL" for i in range(1, n_per_side + 1))
+    return tuple(LegSpec(**vars(leg)) for leg in leg_layout(2 * n_per_side))
 
 
 def _ranges(n_legs: int, tc: float, ctr: tuple[float, float], fti: tuple[float, float]):
