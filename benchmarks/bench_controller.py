@@ -17,7 +17,7 @@ from amos_gym.neural import ParameterSet, SensorDrivenController
 
 
 def time_step(batch: int, per_individual: bool, repeats: int) -> float:
-    """Median seconds per controller step over ``repeats`` blocks."""
+    """Seconds per controller step: the fastest of ``repeats`` blocks."""
     ps = ParameterSet()
     params = None
     if per_individual:
@@ -34,7 +34,7 @@ def time_step(batch: int, per_individual: bool, repeats: int) -> float:
         for _ in range(n):
             ctrl.step(sensors)
         blocks.append((time.perf_counter() - t) / n)
-    return float(np.median(blocks))
+    return float(np.min(blocks))  # the least-disturbed block (as timeit recommends)
 
 
 def physics_step_seconds() -> float | None:

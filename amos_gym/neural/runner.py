@@ -40,6 +40,8 @@ class NetworkRunner:
             raise ValueError(f"params has {params.shape[0]} rows but batch is {batch}")
         if not np.all(np.isfinite(params)):
             raise ValueError("params contain NaN or inf")
+        if params.ndim == 2 and batch == 1:
+            params = params[0]  # one individual: the shared path is the same network
         self.net = net
         self.batch = batch
         self.shared = params.ndim == 1
