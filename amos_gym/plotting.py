@@ -48,12 +48,19 @@ def plot_leg_and_gait(tr: Trace, path: str | Path, leg: str = "L1", title: str =
     i = tr.leg_names.index(leg)
     side, idx = leg[0], leg[1:]
     names = (f"T{side}{idx}", f"C{side}{idx}", f"F{side}{idx}")
-    fig, axes = plt.subplots(4, 1, figsize=(10, 7.5), sharex=True,
-                             gridspec_kw={"height_ratios": [1, 1, 1, 1.6]})
+    fig, axes = plt.subplots(
+        4, 1, figsize=(10, 7.5), sharex=True, gridspec_kw={"height_ratios": [1, 1, 1, 1.6]}
+    )
     for k, (ax, name) in enumerate(zip(axes[:3], names, strict=True)):
         ax.plot(t, a["joint_angles"][:, 3 * i + k], color="k", lw=1.0, label=f"{name} angle")
-        ax.plot(t, a["actions"][:, 3 * i + k], color="tab:blue", lw=0.8, ls="--",
-                label=f"{name} motor neuron")
+        ax.plot(
+            t,
+            a["actions"][:, 3 * i + k],
+            color="tab:blue",
+            lw=0.8,
+            ls="--",
+            label=f"{name} motor neuron",
+        )
         ax.set_ylim(-1.15, 1.15)
         ax.set_ylabel("Amp.")
         ax.legend(loc="upper right", fontsize=7, ncol=2)

@@ -113,8 +113,13 @@ def test_pattern_trace_and_scene_wrapper():
 
 def test_behaviour_notebook_is_clean_and_runs(run_notebook):
     code, text = run_notebook(NOTEBOOK)
-    for needle in ("o_NP1 > 0.5 on steps", "o_NP2 > 0.5 on steps", "FDiR", "backward",
-                   "notebook run time"):
+    for needle in (
+        "o_NP1 > 0.5 on steps",
+        "o_NP2 > 0.5 on steps",
+        "FDiR",
+        "backward",
+        "notebook run time",
+    ):
         assert needle in text, needle
     images = [o for c in code for o in c.outputs if "image/png" in o.get("data", {})]
     assert len(images) == 10  # Figs. 12-16 and 21-25

@@ -11,6 +11,7 @@ import math
 import numpy as np
 import pytest
 
+from amos_gym.control import persistence
 from amos_gym.experiments import reactive as rx
 from amos_gym.experiments import reactive_obstacles as ro
 
@@ -169,7 +170,7 @@ def test_noise_hysteresis_switches_less_than_thresholds_on_same_sensors():
 def test_persistent_policy_disabled_equals_paper():
     env = ro.make_obstacle_env("wd06", 10.0, arena_seed=3)
     a = ro.make_policy(env, "paper")
-    b = ro.PersistentTurnPolicy.from_env(env, enabled=False)
+    b = persistence.PersistentTurnPolicy.from_env(env, enabled=False)
     obs, _ = env.reset(seed=3)
     for _ in range(200):
         ua, _ = a.predict(obs)

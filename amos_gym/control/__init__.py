@@ -1,5 +1,6 @@
 """Policies that run the paper's controllers in the amos-gym environments."""
 
+from amos_gym.control.persistence import PersistentTurnPolicy
 from amos_gym.control.policies import (
     LocomotionPolicy,
     SensorDrivenPolicy,
@@ -9,6 +10,7 @@ from amos_gym.control.policies import (
 
 __all__ = [
     "LocomotionPolicy",
+    "PersistentTurnPolicy",
     "SensorDrivenPolicy",
     "default_observation_structure",
     "load_params",

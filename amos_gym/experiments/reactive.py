@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from amos_gym.control.persistence import PERSIST_CLEAR_S, PERSIST_DEG, PERSIST_MAX_S
 from amos_gym.experiments import reactive_obstacles as ro
 from amos_gym.experiments.reactive_escape import (
     ESCAPE_ENV_DEFAULTS,
@@ -393,7 +394,7 @@ def run_all(
         arenas += ro.obstacle_table(("paper", "ablation"), seeds, robot="wd08", seconds=seconds)
     escape_default = [escape_trial(rb, trial_seeds[0], **ESCAPE_ENV_DEFAULTS) for rb in ("wd06",)]
     scenes = {k: ro.scene_trial(k) for k in ro.SCENES}
-    gap = [ro.gap_trial("paper"), ro.gap_trial("persistent", min_turn_deg=ro.PERSIST_DEG)]
+    gap = [ro.gap_trial("paper"), ro.gap_trial("persistent", min_turn_deg=PERSIST_DEG)]
     return Report(
         levels_paper=ro.switch_levels(),
         levels_ablation=ro.switch_levels(ro.threshold_ablation()),
@@ -539,8 +540,8 @@ def markdown(rep: Report) -> str:
         "",
         "Controllers: **paper** (Fig. 28 as published), **ablation** (memoryless thresholds), "
         "**persistent** (`PersistentTurnPolicy`, beyond the paper: a started NP4 spot turn may "
-        f"not reverse until the heading has changed by {ro.PERSIST_DEG:g} deg; released after "
-        f"{ro.PERSIST_CLEAR_S:g} s clear or {ro.PERSIST_MAX_S:g} s; off by default). The last "
+        f"not reverse until the heading has changed by {PERSIST_DEG:g} deg; released after "
+        f"{PERSIST_CLEAR_S:g} s clear or {PERSIST_MAX_S:g} s; off by default). The last "
         "column steps the *other* preprocessing (ablation for paper and persistent, paper for "
         "ablation) on the same sensor readings and counts its switches: NP4 = sign changes of "
         "o1 and o2, NP3 = crossings of 0.5 by o_NP3.",

@@ -344,13 +344,9 @@ def format_table(rows: Sequence[dict], keys: Sequence[str] | None = None) -> str
     keys = list(keys or rows[0].keys())
     cells = [[k for k in keys]]
     for r in rows:
-        cells.append(
-            [f"{r[k]:+.2f}" if isinstance(r[k], float) else str(r[k]) for k in keys]
-        )
+        cells.append([f"{r[k]:+.2f}" if isinstance(r[k], float) else str(r[k]) for k in keys])
     width = [max(len(c[j]) for c in cells) for j in range(len(keys))]
-    return "\n".join(
-        "  ".join(c[j].rjust(width[j]) for j in range(len(keys))) for c in cells
-    )
+    return "\n".join("  ".join(c[j].rjust(width[j]) for j in range(len(keys))) for c in cells)
 
 
 def intervals(x: np.ndarray, threshold: float = 0.5, above: bool = True) -> list[tuple[int, int]]:
@@ -522,8 +518,9 @@ def _shade(ax: Any, tr: Trace, t: np.ndarray, text: bool) -> None:
         if k:
             ax.axvline(t[s], color="0.5", lw=0.8, ls=":")
         if text:
-            ax.text(t[s], 1.02, LABELS.get(label, label), transform=ax.get_xaxis_transform(),
-                    fontsize=8)
+            ax.text(
+                t[s], 1.02, LABELS.get(label, label), transform=ax.get_xaxis_transform(), fontsize=8
+            )
 
 
 def _mark(ax: Any, t: np.ndarray, marks: Sequence[tuple[int, str]], text: bool) -> None:
@@ -531,8 +528,14 @@ def _mark(ax: Any, t: np.ndarray, marks: Sequence[tuple[int, str]], text: bool) 
         if 0 <= k < len(t):
             ax.axvline(t[k], color="tab:red", lw=0.8, ls="--")
             if text:
-                ax.text(t[k], 1.02, name, transform=ax.get_xaxis_transform(), fontsize=8,
-                        color="tab:red")
+                ax.text(
+                    t[k],
+                    1.02,
+                    name,
+                    transform=ax.get_xaxis_transform(),
+                    fontsize=8,
+                    color="tab:red",
+                )
 
 
 Panel = tuple[str, Sequence[str]]

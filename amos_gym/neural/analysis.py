@@ -35,7 +35,11 @@ def frequency_hz(x: np.ndarray, rate_hz: float = 25.0) -> float:
 
 
 def hysteresis_sweep(
-    build, source: str, unit: str, params: ParameterSet | None = None, steps: int = 5000,
+    build,
+    source: str,
+    unit: str,
+    params: ParameterSet | None = None,
+    steps: int = 5000,
     points: int = 501,
 ) -> dict[str, np.ndarray]:
     """Quasi-static up-and-down sweep of an input in [0, 1].

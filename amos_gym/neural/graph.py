@@ -122,9 +122,7 @@ class Network:
     def remove_neuron(self, name: str) -> None:
         del self.neurons[name]
         self.synapses = {k: s for k, s in self.synapses.items() if name not in k}
-        self.modulations = [
-            m for m in self.modulations if name not in (m.pre, m.post, m.modulator)
-        ]
+        self.modulations = [m for m in self.modulations if name not in (m.pre, m.post, m.modulator)]
 
     def remove_synapse(self, pre: str, post: str) -> None:
         del self.synapses[(pre, post)]
