@@ -40,11 +40,6 @@ class BehaviourRow:
         return float(np.hypot(self.vx, self.vy))
 
 
-def reflex_targets(robot: str) -> np.ndarray:
-    """Note 7 in activation units (:attr:`RobotSpec.reflex_activation`)."""
-    return get_robot(robot).reflex_activation
-
-
 def measure(
     robot: str,
     action: str | None = None,
@@ -73,7 +68,7 @@ def measure(
     n_settle, n = int(settle * 25), int(seconds * 25)
     vx, vy, wz, down = [], [], [], []
     reflex_t = float("nan")
-    target = reflex_targets(spec.name)
+    target = spec.reflex_activation
     for k in range(n_settle + n):
         a, _ = pol.predict(obs)
         obs, _, term, trunc, info = env.step(a)

@@ -167,10 +167,11 @@ def speeds_table(rows: Sequence[EscapeResult]) -> str:
         n = float(np.mean([r.normal_speed for r in rs]))
         e = float(np.nanmean([r.escape_speed for r in rs]))
         bl = 100.0 * rs[0].body_length
+        pn, pe = PAPER_NORMAL_SPEED, PAPER_ESCAPE_SPEED
         lines.append(
             f"| {rb} (mean of {len(rs)} seeds) | {n:.2f} | {n / bl:.3f} | {e:.2f} | "
-            f"{e / bl:.3f} | {e / n:.2f} | 6.5 cm/s ({6.5 / (100 * wd06):.3f} BL/s, WD06) | "
-            f"25.6 cm/s ({25.6 / (100 * wd06):.3f} BL/s) | 3.94 |"
+            f"{e / bl:.3f} | {e / n:.2f} | {pn:g} cm/s ({pn / (100 * wd06):.3f} BL/s, WD06) | "
+            f"{pe:g} cm/s ({pe / (100 * wd06):.3f} BL/s) | {pe / pn:.2f} |"
         )
     return "\n".join(lines) + "\n"
 

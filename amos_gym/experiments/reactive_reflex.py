@@ -20,7 +20,6 @@ import numpy as np
 from amos_gym.control import SensorDrivenPolicy
 from amos_gym.control.policies import ParamsArg
 from amos_gym.experiments import reactive_obstacles as ro
-from amos_gym.experiments.behaviour import reflex_targets
 from amos_gym.robots import get_robot
 
 DT = ro.DT
@@ -87,7 +86,7 @@ def reflex_trial(
     obs, info = env.reset(seed=seed)
     u = env.unwrapped
     sq, sud = u.observation_structure["joint_angles"], u.observation_structure["ud"]
-    posture = reflex_targets(spec.name)
+    posture = spec.reflex_activation
     half = 0.5 * (np.asarray(spec.act_high) - np.asarray(spec.act_low))
     rec: dict[str, list[float]] = {
         k: []

@@ -38,6 +38,7 @@ from amos_gym.envs.walk import COMMANDS
 from amos_gym.experiments.reactive_obstacles import SCENES as _RO_SCENES
 from amos_gym.experiments.reactive_obstacles import Scene
 from amos_gym.experiments.record import Trace, rollout
+from amos_gym.robots import make_leg, reflex_posture
 
 #: Steps per pattern segment of :func:`pattern_trace` (6 s at 25 Hz).
 SEGMENT_STEPS = 150
@@ -403,7 +404,7 @@ def summary(tr: Trace, kind: str) -> dict[str, float]:
         first = w[0] if w else n
         out["vx_before"] = _mean(v["vx"][25:first])
         out["vx_after"] = _mean(v["vx"][w[1] + 25 :]) if w else math.nan
-        posture = _motor_posture(tr)
+        posture = reflex_posture([make_leg(n) for n in tr.leg_names])
         if w:
             held = a["actions"][w[0] + lag : w[1]]
             out["posture_error"] = float(np.abs(held - posture).max()) if len(held) else math.nan
@@ -445,17 +446,6 @@ def summary(tr: Trace, kind: str) -> dict[str, float]:
     else:
         raise ValueError(f"unknown kind {kind!r}; use reflex, escape or one of {', '.join(SCENES)}")
     return out
-
-
-def _motor_posture(tr: Trace) -> np.ndarray:
-    """The reflex posture (paper note 7) in motor order: front TC +1, other TC -1, CTr, FTi +1."""
-    out = []
-    for m in tr.motor_names:
-        if m[0] == "T":
-            out.append(1.0 if m[2:] == "1" else -1.0)
-        else:
-            out.append(1.0)
-    return np.array(out)
 
 
 # --------------------------------------------------------------------------- drawing

@@ -15,6 +15,7 @@ from amos_gym.robots.spec import (
     asset_path,
     get_robot,
     make_leg,
+    reflex_posture,
     ud_signal,
 )
 
@@ -29,5 +30,6 @@ __all__ = [
     "asset_path",
     "get_robot",
     "make_leg",
+    "reflex_posture",
     "ud_signal",
 ]

@@ -56,6 +56,12 @@ class LegSpec(Leg):
         return tuple(self.motor(MOTOR_PREFIX[k]) for k in JOINT_KINDS)  # type: ignore[return-value]
 
 
+def reflex_posture(legs) -> np.ndarray:
+    """Paper note 7 in motor activations for ``legs`` (motor order): front TC +1, the other TC
+    -1, every CTr and FTi +1."""
+    return np.array([a for leg in legs for a in (1.0 if leg.index == 1 else -1.0, 1.0, 1.0)])
+
+
 def make_leg(name: str) -> LegSpec:
     """The leg ``name`` (``R1`` .. ``R4``, ``L1`` .. ``L4``) from the controller's layout."""
     for leg in leg_layout(max(LEG_COUNTS)):
@@ -136,7 +142,7 @@ class RobotSpec:
         """The protective posture of paper note 7 in motor activations, motor order: the front
         TC joints fully forward (+1), the other TC joints fully backward (-1), every CTr at
         maximum elevation (+1) and every FTi at maximum extension (+1)."""
-        return np.array([a for leg in self.legs for a in (1.0 if leg.index == 1 else -1.0, 1, 1)])
+        return reflex_posture(self.legs)
 
     @property
     def home_targets(self) -> np.ndarray:
