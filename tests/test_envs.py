@@ -285,7 +285,7 @@ def test_reflex_ud_goes_to_one_and_back() -> None:
 
 
 def test_obstacle_collisions_and_stuck_are_counted() -> None:
-    env = gym.make("AmosWD08Obstacles-v0", stuck_time=1.0, reset_noise_scale=0.0)
+    env = gym.make("AmosWD08Obstacles-v0", stuck_window=1.0, reset_noise_scale=0.0)
     u = env.unwrapped
     env.reset(seed=4)
     stand = -np.ones(24)

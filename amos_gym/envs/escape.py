@@ -7,9 +7,9 @@ from typing import Any
 
 import mujoco
 import numpy as np
-from gymnasium import utils
 
 from amos_gym.envs.base import AmosEnv
+from amos_gym.envs.core import Info, Rows, Scenario
 
 #: Half sizes (m) of the pursuer box: thin along the chase, wide and tall so the rear IR sees it.
 PURSUER_HALF = (0.05, 0.25, 0.15)
@@ -17,6 +17,118 @@ _PARK = (-100.0, 0.0, 10.0)
 
 _HIDDEN, _APPROACH, _RETREAT, _GONE = 0, 1, 2, 3
 PHASES = ("hidden", "approach", "retreat", "gone")
+
+
+class EscapeScenario(Scenario):
+    """The escape task of :class:`AmosEscapeEnv` (its docstring is the specification)."""
+
+    def __init__(
+        self,
+        robot: str = "wd06",
+        distance_weight: float = 1.0,
+        forward_weight: float = 2.0,
+        safe_gap: float = 0.5,
+        start_time_range: tuple[float, float] = (2.0, 6.0),
+        start_gap: float = 0.6,
+        approach_speed: float = 0.15,
+        approach_time: float = 10.0,
+        retreat_speed: float = 0.08,
+        retreat_time: float = 8.0,
+        min_gap: float = 0.02,
+        **kwargs: Any,
+    ) -> None:
+        super().__init__(robot=robot, **kwargs)
+        self.w_distance = float(distance_weight)
+        self.w_forward = float(forward_weight)
+        self.safe_gap = float(safe_gap)
+        self.start_range = (float(start_time_range[0]), float(start_time_range[1]))
+        self.start_gap = float(start_gap)
+        self.v_approach = float(approach_speed)
+        self.t_approach = float(approach_time)
+        self.v_retreat = float(retreat_speed)
+        self.t_retreat = float(retreat_time)
+        self.min_gap = float(min_gap)
+
+    def edit_spec(self, spec: mujoco.MjSpec) -> None:
+        body = spec.worldbody.add_body(name="pursuer", mocap=True, pos=list(_PARK))
+        body.add_geom(
+            name="pursuer_geom",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=list(PURSUER_HALF),
+            rgba=[0.8, 0.15, 0.1, 1.0],
+            contype=0,
+            conaffinity=0,
+        )
+
+    def bind(self, rows: Rows) -> None:
+        n = rows.n
+        self.pursuer = int(rows.model.body_mocapid[rows.model.body("pursuer").id])
+        self.t0 = np.zeros(n)
+        self.phase = np.zeros(n, dtype=np.int64)
+        self.gap = np.full(n, np.nan)
+        self.t = np.zeros(n)
+        self.last_ds = np.zeros(n)
+
+    def reset_row(self, rows: Rows, r: int, qpos, qvel, options) -> None:
+        self.t0[r] = float(rows.rngs[r].uniform(*self.start_range))
+        self.phase[r] = _HIDDEN
+        self.gap[r] = math.nan
+        self.t[r] = 0.0
+        self.last_ds[r] = 0.0
+        d = rows.datas[r]
+        d.mocap_pos[self.pursuer] = _PARK
+        d.mocap_quat[self.pursuer] = (1.0, 0.0, 0.0, 0.0)
+
+    def _place(self, rows: Rows, r: int) -> None:
+        d = rows.datas[r]
+        if self.phase[r] in (_HIDDEN, _GONE):
+            d.mocap_pos[self.pursuer] = _PARK
+            return
+        yaw = float(rows.yaw[r])
+        c, s = math.cos(yaw), math.sin(yaw)
+        rx, ry, _ = d.site_xpos[rows.index.rp_site].tolist()
+        back = float(self.gap[r]) + PURSUER_HALF[0]
+        d.mocap_pos[self.pursuer] = (rx - c * back, ry - s * back, PURSUER_HALF[2] + 1e-3)
+        d.mocap_quat[self.pursuer] = (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
+
+    def pre_step(self, rows: Rows, idx: np.ndarray) -> None:
+        # The pursuer's pose for the coming step, from the state at its start.
+        dt = rows.dt
+        for r in idx.tolist():
+            t, ds, phase, gap = float(self.t[r]), float(self.last_ds[r]), self.phase[r], self.gap[r]
+            t0 = float(self.t0[r])
+            if phase == _HIDDEN and t >= t0:
+                phase, gap = _APPROACH, self.start_gap
+            elif phase == _APPROACH:
+                gap = max(self.min_gap, gap + ds - self.v_approach * dt)
+                if t >= t0 + self.t_approach:
+                    phase = _RETREAT
+            elif phase == _RETREAT:
+                gap = gap + ds + self.v_retreat * dt
+                if t >= t0 + self.t_approach + self.t_retreat:
+                    phase, gap = _GONE, math.nan
+            self.phase[r], self.gap[r] = phase, gap
+            self._place(rows, r)
+            self.t[r] = t + dt
+
+    def info(self, rows: Rows, idx: np.ndarray) -> Info:
+        gap = self.gap[idx]
+        return {
+            "pursuer_gap": np.where(np.isnan(gap), -1.0, gap),
+            "pursuer_phase": np.array([PHASES[p] for p in self.phase[idx].tolist()]),
+            "pursuer_start_time": self.t0[idx].copy(),
+        }
+
+    def reward(self, rows: Rows, idx: np.ndarray, k: Info, a: np.ndarray):
+        self.last_ds[idx] = k["forward_velocity"] * rows.dt
+        phase = self.phase[idx]
+        visible = (phase == _APPROACH) | (phase == _RETREAT)
+        gap = np.where(visible, self.gap[idx], self.safe_gap)
+        r_dist = self.w_distance * np.minimum(gap, self.safe_gap) / self.safe_gap
+        r_fwd = self.w_forward * k["forward_velocity"]
+        k["reward_distance"] = r_dist
+        k["reward_forward"] = r_fwd
+        return r_dist + r_fwd, np.zeros(len(idx), dtype=bool)
 
 
 class AmosEscapeEnv(AmosEnv):
@@ -81,113 +193,4 @@ class AmosEscapeEnv(AmosEnv):
     * v0: initial version.
     """
 
-    def __init__(
-        self,
-        robot: str = "wd06",
-        distance_weight: float = 1.0,
-        forward_weight: float = 2.0,
-        safe_gap: float = 0.5,
-        start_time_range: tuple[float, float] = (2.0, 6.0),
-        start_gap: float = 0.6,
-        approach_speed: float = 0.15,
-        approach_time: float = 10.0,
-        retreat_speed: float = 0.08,
-        retreat_time: float = 8.0,
-        min_gap: float = 0.02,
-        **kwargs: Any,
-    ) -> None:
-        self._w_distance = float(distance_weight)
-        self._w_forward = float(forward_weight)
-        self._safe_gap = float(safe_gap)
-        self._start_range = (float(start_time_range[0]), float(start_time_range[1]))
-        self._start_gap = float(start_gap)
-        self._v_approach = float(approach_speed)
-        self._t_approach = float(approach_time)
-        self._v_retreat = float(retreat_speed)
-        self._t_retreat = float(retreat_time)
-        self._min_gap = float(min_gap)
-        AmosEnv.__init__(self, robot=robot, **kwargs)
-        utils.EzPickle.__init__(
-            self,
-            robot=robot,
-            distance_weight=distance_weight,
-            forward_weight=forward_weight,
-            safe_gap=safe_gap,
-            start_time_range=start_time_range,
-            start_gap=start_gap,
-            approach_speed=approach_speed,
-            approach_time=approach_time,
-            retreat_speed=retreat_speed,
-            retreat_time=retreat_time,
-            min_gap=min_gap,
-            **kwargs,
-        )
-        self._pursuer = int(self.model.body_mocapid[self.model.body("pursuer").id])
-
-    def _edit_spec(self, spec: mujoco.MjSpec) -> None:
-        body = spec.worldbody.add_body(name="pursuer", mocap=True, pos=list(_PARK))
-        body.add_geom(
-            name="pursuer_geom",
-            type=mujoco.mjtGeom.mjGEOM_BOX,
-            size=list(PURSUER_HALF),
-            rgba=[0.8, 0.15, 0.1, 1.0],
-            contype=0,
-            conaffinity=0,
-        )
-
-    def _task_reset(self, qpos: np.ndarray, qvel: np.ndarray) -> None:
-        self._t0 = float(self.np_random.uniform(*self._start_range))
-        self._phase = _HIDDEN
-        self._gap = math.nan
-        self._t = 0.0
-        self._last_ds = 0.0
-        self.data.mocap_pos[self._pursuer] = _PARK
-        self.data.mocap_quat[self._pursuer] = (1.0, 0.0, 0.0, 0.0)
-
-    def _place_pursuer(self) -> None:
-        d = self.data
-        if self._phase in (_HIDDEN, _GONE):
-            d.mocap_pos[self._pursuer] = _PARK
-            return
-        yaw = self._yaw
-        c, s = math.cos(yaw), math.sin(yaw)
-        rx, ry, _ = d.site_xpos[self._rp_site].tolist()
-        back = self._gap + PURSUER_HALF[0]
-        d.mocap_pos[self._pursuer] = (rx - c * back, ry - s * back, PURSUER_HALF[2] + 1e-3)
-        d.mocap_quat[self._pursuer] = (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
-
-    def _task_pre_step(self) -> None:
-        # The pursuer's pose for the coming step, from the state at its start.
-        dt = self.dt
-        t = self._t
-        ds = self._last_ds
-        if self._phase == _HIDDEN and t >= self._t0:
-            self._phase, self._gap = _APPROACH, self._start_gap
-        elif self._phase == _APPROACH:
-            self._gap = max(self._min_gap, self._gap + ds - self._v_approach * dt)
-            if t >= self._t0 + self._t_approach:
-                self._phase = _RETREAT
-        elif self._phase == _RETREAT:
-            self._gap = self._gap + ds + self._v_retreat * dt
-            if t >= self._t0 + self._t_approach + self._t_retreat:
-                self._phase, self._gap = _GONE, math.nan
-        self._place_pursuer()
-        self._t = t + dt
-
-    def _task_info(self) -> dict[str, Any]:
-        return {
-            "pursuer_gap": -1.0 if math.isnan(self._gap) else self._gap,
-            "pursuer_phase": PHASES[self._phase],
-            "pursuer_start_time": self._t0,
-        }
-
-    def _task_reward(self, a: np.ndarray, k: dict[str, Any]) -> tuple[float, bool]:
-        self._last_ds = k["forward_velocity"] * self.dt
-        if self._phase in (_APPROACH, _RETREAT):
-            r_dist = self._w_distance * min(self._gap, self._safe_gap) / self._safe_gap
-        else:
-            r_dist = self._w_distance
-        r_fwd = self._w_forward * k["forward_velocity"]
-        k["reward_distance"] = r_dist
-        k["reward_forward"] = r_fwd
-        return r_dist + r_fwd, False
+    scenario_class = EscapeScenario

@@ -7,7 +7,6 @@ from typing import Any
 
 import mujoco
 import numpy as np
-from gymnasium import utils
 
 from amos_gym.envs.arena import (
     HALF_SIZES,
@@ -20,6 +19,100 @@ from amos_gym.envs.arena import (
     pool_mocap_ids,
 )
 from amos_gym.envs.base import AmosEnv
+from amos_gym.envs.core import Info, Rows, Scenario
+from amos_gym.envs.stuck import STUCK_RADIUS, STUCK_WINDOW, StuckTracker
+
+
+class ObstaclesScenario(Scenario):
+    """The obstacle task of :class:`AmosObstaclesEnv` (its docstring is the specification)."""
+
+    def __init__(
+        self,
+        robot: str = "wd06",
+        progress_weight: float = 10.0,
+        collision_weight: float = 1.0,
+        stuck_weight: float = 1.0,
+        stuck_radius: float = STUCK_RADIUS,
+        stuck_window: float = STUCK_WINDOW,
+        arena_seed: int | None = None,
+        arena_size: float = 3.0,
+        **kwargs: Any,
+    ) -> None:
+        super().__init__(robot=robot, **kwargs)
+        self.w_progress = float(progress_weight)
+        self.w_collision = float(collision_weight)
+        self.w_stuck = float(stuck_weight)
+        self.stuck_radius = float(stuck_radius)
+        self.stuck_window = float(stuck_window)
+        self.arena_seed = arena_seed
+        self.arena_size = float(arena_size)
+
+    def edit_spec(self, spec: mujoco.MjSpec) -> None:
+        add_obstacle_pool(spec)
+
+    def obstacle_geoms(self, model: mujoco.MjModel) -> list[int]:
+        return [model.geom(f"{name}_geom").id for name, _ in POOL]
+
+    def bind(self, rows: Rows) -> None:
+        n = rows.n
+        self.mocap_ids = pool_mocap_ids(rows.model)
+        self.arenas: list[Arena | None] = [None] * n
+        self.collisions = np.zeros(n, dtype=np.int64)
+        self.events = np.zeros(n, dtype=np.int64)
+        self.in_collision = np.zeros(n, dtype=bool)
+        self.path_length = np.zeros(n)
+        self.stuck = StuckTracker(n, rows.dt, self.stuck_window, self.stuck_radius)
+
+    def reset_row(self, rows: Rows, r: int, qpos, qvel, options) -> None:
+        seed = options.get("arena_seed", self.arena_seed)
+        if seed is None:
+            seed = int(rows.rngs[r].integers(2**31 - 1))
+        arena = make_arena(int(seed), size=self.arena_size)
+        self.arenas[r] = arena
+        d = rows.datas[r]
+        d.mocap_pos[self.mocap_ids] = arena.pos
+        d.mocap_quat[self.mocap_ids] = arena.quat
+        x, y, yaw = arena.start
+        rows.index.set_yaw_xy(qpos, x, y, yaw)
+        self.collisions[r] = self.events[r] = 0
+        self.in_collision[r] = False
+        self.path_length[r] = 0.0
+        self.stuck.reset_rows(np.array([r]), np.array([[x, y]]))
+
+    def info(self, rows: Rows, idx: np.ndarray) -> Info:
+        return {
+            "arena_seed": np.array(
+                [a.seed if a is not None else -1 for a in (self.arenas[r] for r in idx.tolist())]
+            ),
+            "collisions": self.collisions[idx].copy(),
+            "collision_events": self.events[idx].copy(),
+            "stuck_time": self.stuck.stuck_time[idx].copy(),
+            "path_length": self.path_length[idx].copy(),
+        }
+
+    def reward(self, rows: Rows, idx: np.ndarray, k: Info, a: np.ndarray):
+        self.path_length[idx] += k["step_distance"]
+        hit = np.array(
+            [rows.index.obstacle_contacts(rows.model, rows.datas[r]) > 0 for r in idx.tolist()]
+        )
+        self.collisions[idx] += hit
+        self.events[idx] += hit & ~self.in_collision[idx]
+        self.in_collision[idx] = hit
+        xy = np.stack([k["x_position"], k["y_position"]], axis=1)
+        active = np.zeros(rows.n, dtype=bool)
+        active[idx] = True
+        full = np.zeros((rows.n, 2))
+        full[idx] = xy
+        new = self.stuck.update(full, active)[idx]
+        r_prog = self.w_progress * k["forward_velocity"]
+        r_col = np.where(hit, -self.w_collision, 0.0)
+        r_stuck = -self.w_stuck * new / rows.dt
+        k["reward_progress"] = r_prog
+        k["reward_collision"] = r_col
+        k["reward_stuck"] = r_stuck
+        k["in_collision"] = hit
+        k["stuck"] = new > 0
+        return r_prog + r_col + r_stuck, np.zeros(len(idx), dtype=bool)
 
 
 class AmosObstaclesEnv(AmosEnv):
@@ -50,14 +143,19 @@ class AmosObstaclesEnv(AmosEnv):
       along its heading / dt (m/s), so walking forward pays and walking on the spot does not;
     - ``reward_collision = -collision_weight`` on each step on which a robot geom touches an
       obstacle;
-    - ``reward_stuck = -stuck_weight`` on each step on which the robot is stuck: it has stayed
-      within ``stuck_radius`` (0.1 m) of one point for ``stuck_time`` (10 s) or longer;
+    - ``reward_stuck = -stuck_weight * (seconds newly found stuck) / dt``: the robot is stuck
+      during any ``stuck_window`` (20 s) window in which every trunk position lies within
+      ``stuck_radius`` (0.1 m) of the window's mean position (:mod:`amos_gym.envs.stuck`, the
+      project's one definition). A window is judged when it ends, so the steps of a window
+      that qualifies are charged on the step that completes it, and each stuck step is charged
+      once: over an episode the term sums to ``-stuck_weight * stuck steps``;
     - ``ctrl_cost``, ``contact_cost`` as in ``AmosWalkEnv`` (the normal force on the trunk parts,
       from the floor or from obstacles, over the robot's weight).
 
     ``info`` counts ``collisions`` (steps in contact with an obstacle, this episode),
-    ``collision_events`` (new contacts), ``stuck_time`` (s), ``path_length`` (m) and the
-    ``arena_seed``.
+    ``collision_events`` (new contacts), ``in_collision``, ``stuck`` (this step completed a stuck
+    window), ``stuck_time`` (s, the definition above), ``path_length`` (m, summed per step) and
+    the ``arena_seed``.
 
     ## Starting State
     The home posture at the arena's start pose (x, y, yaw), at least 0.45 m from any obstacle,
@@ -69,7 +167,7 @@ class AmosObstaclesEnv(AmosEnv):
 
     ## Arguments
     ``progress_weight`` (10.0), ``collision_weight`` (1.0), ``stuck_weight`` (1.0),
-    ``stuck_radius`` (0.1 m), ``stuck_time`` (10.0 s), ``arena_seed`` (None: from the reset RNG),
+    ``stuck_radius`` (0.1 m), ``stuck_window`` (20.0 s), ``arena_seed`` (None: from the reset RNG),
     ``arena_size`` (3.0 m), and every argument of ``AmosWalkEnv`` except the command ones
     (``contact_cost_weight`` defaults to 0.05).
 
@@ -77,49 +175,18 @@ class AmosObstaclesEnv(AmosEnv):
     * v0: initial version.
     """
 
-    def __init__(
-        self,
-        robot: str = "wd06",
-        progress_weight: float = 10.0,
-        collision_weight: float = 1.0,
-        stuck_weight: float = 1.0,
-        stuck_radius: float = 0.1,
-        stuck_time: float = 10.0,
-        arena_seed: int | None = None,
-        arena_size: float = 3.0,
-        **kwargs: Any,
-    ) -> None:
-        self._w_progress = float(progress_weight)
-        self._w_collision = float(collision_weight)
-        self._w_stuck = float(stuck_weight)
-        self._stuck_radius = float(stuck_radius)
-        self._stuck_time = float(stuck_time)
-        self._arena_seed = arena_seed
-        self._arena_size = float(arena_size)
-        self.arena: Arena | None = None
-        AmosEnv.__init__(self, robot=robot, **kwargs)
-        utils.EzPickle.__init__(
-            self,
-            robot=robot,
-            progress_weight=progress_weight,
-            collision_weight=collision_weight,
-            stuck_weight=stuck_weight,
-            stuck_radius=stuck_radius,
-            stuck_time=stuck_time,
-            arena_seed=arena_seed,
-            arena_size=arena_size,
-            **kwargs,
-        )
-        self._mocap_ids = pool_mocap_ids(self.model)
+    scenario_class = ObstaclesScenario
 
-    def _edit_spec(self, spec: mujoco.MjSpec) -> None:
-        add_obstacle_pool(spec)
+    @property
+    def arena(self) -> Arena | None:
+        """The arena of the current episode."""
+        return self.scenario.arenas[0]
 
     # ------------------------------------------------------- scripted scenes
     def clear_obstacles(self) -> np.ndarray:
         """Park every pool body (an empty arena); returns the observation of the new scene."""
         d = self.data
-        for i, mid in enumerate(self._mocap_ids):
+        for i, mid in enumerate(self.scenario.mocap_ids):
             d.mocap_pos[mid] = (PARK_XY[0] + 2.0 * i, PARK_XY[1], PARK_Z)
             d.mocap_quat[mid] = (1.0, 0.0, 0.0, 0.0)
         self._placed: list[int] = []
@@ -150,74 +217,12 @@ class AmosObstaclesEnv(AmosEnv):
             c, s = math.cos(h), math.sin(h)
             x, y, yaw = x0 + c * x - s * y, y0 + s * x + c * y, h + yaw
         d = self.data
-        mid = self._mocap_ids[i]
+        mid = self.scenario.mocap_ids[i]
         d.mocap_pos[mid] = (x, y, HALF_SIZES[kind][2] + 1e-3)
         d.mocap_quat[mid] = (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
         mujoco.mj_forward(self.model, d)
         return self.observe()
 
-    def _obstacle_geoms(self) -> list[int]:
-        return [self.model.geom(f"{name}_geom").id for name, _ in POOL]
-
-    def reset(
-        self, *, seed: int | None = None, options: dict[str, Any] | None = None
-    ) -> tuple[np.ndarray, dict[str, Any]]:
-        self._reset_options = options or {}
-        return super().reset(seed=seed, options=options)
-
-    def _task_reset(self, qpos: np.ndarray, qvel: np.ndarray) -> None:
-        opts = getattr(self, "_reset_options", {})
-        seed = opts.get("arena_seed", self._arena_seed)
-        if seed is None:
-            seed = int(self.np_random.integers(2**31 - 1))
-        self.arena = make_arena(int(seed), size=self._arena_size)
+    def reset_model(self) -> np.ndarray:
         self._placed = []
-        self.data.mocap_pos[self._mocap_ids] = self.arena.pos
-        self.data.mocap_quat[self._mocap_ids] = self.arena.quat
-        x, y, yaw = self.arena.start
-        self._set_yaw_xy(qpos, x, y, yaw)
-        self._anchor = (x, y)
-        self._anchor_time = 0.0
-        self._stuck_total = 0.0
-        self._collisions = 0
-        self._collision_events = 0
-        self._in_collision = False
-        self._path_length = 0.0
-
-    def _task_info(self) -> dict[str, Any]:
-        return {
-            "arena_seed": self.arena.seed if self.arena is not None else None,
-            "collisions": self._collisions,
-            "collision_events": self._collision_events,
-            "stuck_time": self._stuck_total,
-            "path_length": self._path_length,
-        }
-
-    def _task_reward(self, a: np.ndarray, k: dict[str, Any]) -> tuple[float, bool]:
-        dt = self.dt
-        q = self.data.qpos
-        x, y = float(q[self._qadr]), float(q[self._qadr + 1])
-        self._path_length += k["step_distance"]
-        hit = self._robot_contacts() > 0
-        if hit:
-            self._collisions += 1
-            if not self._in_collision:
-                self._collision_events += 1
-        self._in_collision = hit
-        if math.hypot(x - self._anchor[0], y - self._anchor[1]) > self._stuck_radius:
-            self._anchor = (x, y)
-            self._anchor_time = 0.0
-        else:
-            self._anchor_time += dt
-        stuck = self._anchor_time >= self._stuck_time
-        if stuck:
-            self._stuck_total += dt
-        r_prog = self._w_progress * k["forward_velocity"]
-        r_col = -self._w_collision if hit else 0.0
-        r_stuck = -self._w_stuck if stuck else 0.0
-        k["reward_progress"] = r_prog
-        k["reward_collision"] = r_col
-        k["reward_stuck"] = r_stuck
-        k["in_collision"] = hit
-        k["stuck"] = stuck
-        return r_prog + r_col + r_stuck, False
+        return super().reset_model()

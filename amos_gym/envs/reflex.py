@@ -7,9 +7,9 @@ from typing import Any
 
 import mujoco
 import numpy as np
-from gymnasium import utils
 
 from amos_gym.envs.base import AmosEnv
+from amos_gym.envs.core import Info, Rows, Scenario
 from amos_gym.robots import get_robot
 
 
@@ -17,6 +17,110 @@ def reflex_posture(robot: str) -> np.ndarray:
     """Activations of the protective posture (paper note 7), in motor order; see
     :attr:`amos_gym.robots.RobotSpec.reflex_activation`."""
     return get_robot(robot).reflex_activation
+
+
+class ReflexScenario(Scenario):
+    """The reflex task of :class:`AmosReflexEnv` (its docstring is the specification)."""
+
+    def __init__(
+        self,
+        robot: str = "wd06",
+        posture_weight: float = 1.0,
+        forward_weight: float = 10.0,
+        flip_time_range: tuple[float, float] = (2.0, 4.0),
+        hold_time_range: tuple[float, float] = (4.0, 6.0),
+        flip_clearance: float = 0.01,
+        contact_cost_weight: float = 0.0,
+        terminate_when_upside_down: bool = False,
+        **kwargs: Any,
+    ) -> None:
+        super().__init__(
+            robot=robot,
+            contact_cost_weight=contact_cost_weight,
+            terminate_when_upside_down=terminate_when_upside_down,
+            **kwargs,
+        )
+        self.w_posture = float(posture_weight)
+        self.w_forward = float(forward_weight)
+        self.flip_range = (float(flip_time_range[0]), float(flip_time_range[1]))
+        self.hold_range = (float(hold_time_range[0]), float(hold_time_range[1]))
+        self.clearance = float(flip_clearance)
+        self.posture = self.robot.reflex_activation
+
+    def bind(self, rows: Rows) -> None:
+        n, m = rows.n, rows.model
+        self.geoms = np.flatnonzero(
+            (m.body_rootid[m.geom_bodyid] == rows.index.root_body)
+            & ((m.geom_contype != 0) | (m.geom_conaffinity != 0))
+        )
+        self.t = np.zeros(n)
+        self.flipped = np.zeros(n, dtype=bool)
+        self.t_flip = np.zeros(n)
+        self.t_unflip = np.zeros(n)
+
+    def reset_row(self, rows: Rows, r: int, qpos, qvel, options) -> None:
+        rng = rows.rngs[r]
+        self.t[r] = 0.0
+        self.flipped[r] = False
+        self.t_flip[r] = float(rng.uniform(*self.flip_range))
+        self.t_unflip[r] = self.t_flip[r] + float(rng.uniform(*self.hold_range))
+
+    def _lowest_point(self, m: mujoco.MjModel, d: mujoco.MjData) -> float:
+        """Lowest z of the robot's collision geoms (boxes, capsules, spheres exactly)."""
+        g = self.geoms
+        size = m.geom_size[g]
+        rz = np.abs(d.geom_xmat[g][:, 6:9])  # |R[2, :]|: z extent per local axis
+        typ = m.geom_type[g]
+        ext = m.geom_rbound[g].copy()
+        box = typ == mujoco.mjtGeom.mjGEOM_BOX
+        ext[box] = (rz[box] * size[box]).sum(axis=1)
+        cap = typ == mujoco.mjtGeom.mjGEOM_CAPSULE
+        ext[cap] = size[cap, 0] + rz[cap, 2] * size[cap, 1]
+        sph = typ == mujoco.mjtGeom.mjGEOM_SPHERE
+        ext[sph] = size[sph, 0]
+        return float((d.geom_xpos[g, 2] - ext).min())
+
+    def _flip(self, rows: Rows, r: int) -> None:
+        """Turn row r's robot over about its heading axis (see the env docstring)."""
+        m, d, a = rows.model, rows.datas[r], rows.index.qadr
+        yaw = float(rows.yaw[r])
+        turn = np.array([0.0, math.cos(yaw), math.sin(yaw), 0.0])  # 180 deg about heading
+        quat = np.zeros(4)
+        mujoco.mju_mulQuat(quat, turn, d.qpos[a + 3 : a + 7].copy())
+        d.qpos[a + 3 : a + 7] = quat
+        d.qvel[:] = 0.0
+        mujoco.mj_kinematics(m, d)
+        d.qpos[a + 2] += self.clearance - self._lowest_point(m, d)
+        mujoco.mj_forward(m, d)
+
+    def pre_step(self, rows: Rows, idx: np.ndarray) -> None:
+        for r in idx.tolist():
+            t = float(self.t[r])
+            if not self.flipped[r] and self.t_flip[r] <= t < self.t_unflip[r]:
+                self._flip(rows, r)
+                self.flipped[r] = True
+            elif self.flipped[r] and t >= self.t_unflip[r]:
+                self._flip(rows, r)
+                self.flipped[r] = False
+            self.t[r] = t + rows.dt
+
+    def info(self, rows: Rows, idx: np.ndarray) -> Info:
+        return {
+            "flipped": self.flipped[idx].copy(),
+            "flip_time": self.t_flip[idx].copy(),
+            "unflip_time": self.t_unflip[idx].copy(),
+        }
+
+    def reward(self, rows: Rows, idx: np.ndarray, k: Info, a: np.ndarray):
+        ud = k["ud"]
+        e = rows.sensing.joint_norm(rows.v[idx]) - self.posture
+        err = np.einsum("ij,ij->i", e, e) / e.shape[1]
+        r_post = self.w_posture * ud * (1.0 - err / 4.0)
+        r_fwd = self.w_forward * (1.0 - ud) * k["forward_velocity"]
+        k["reward_posture"] = r_post
+        k["reward_forward"] = r_fwd
+        k["posture_error"] = err
+        return r_post + r_fwd, np.zeros(len(idx), dtype=bool)
 
 
 class AmosReflexEnv(AmosEnv):
@@ -74,107 +178,9 @@ class AmosReflexEnv(AmosEnv):
     * v0: initial version.
     """
 
-    def __init__(
-        self,
-        robot: str = "wd06",
-        posture_weight: float = 1.0,
-        forward_weight: float = 10.0,
-        flip_time_range: tuple[float, float] = (2.0, 4.0),
-        hold_time_range: tuple[float, float] = (4.0, 6.0),
-        flip_clearance: float = 0.01,
-        contact_cost_weight: float = 0.0,
-        terminate_when_upside_down: bool = False,
-        **kwargs: Any,
-    ) -> None:
-        self._w_posture = float(posture_weight)
-        self._w_forward = float(forward_weight)
-        self._flip_range = (float(flip_time_range[0]), float(flip_time_range[1]))
-        self._hold_range = (float(hold_time_range[0]), float(hold_time_range[1]))
-        self._clearance = float(flip_clearance)
-        AmosEnv.__init__(
-            self,
-            robot=robot,
-            contact_cost_weight=contact_cost_weight,
-            terminate_when_upside_down=terminate_when_upside_down,
-            **kwargs,
-        )
-        utils.EzPickle.__init__(
-            self,
-            robot=robot,
-            posture_weight=posture_weight,
-            forward_weight=forward_weight,
-            flip_time_range=flip_time_range,
-            hold_time_range=hold_time_range,
-            flip_clearance=flip_clearance,
-            contact_cost_weight=contact_cost_weight,
-            terminate_when_upside_down=terminate_when_upside_down,
-            **kwargs,
-        )
-        self.posture = self.robot.reflex_activation
-        m = self.model
-        self._flip_geoms = np.flatnonzero(
-            (m.body_rootid[m.geom_bodyid] == self.root_body)
-            & ((m.geom_contype != 0) | (m.geom_conaffinity != 0))
-        )
+    scenario_class = ReflexScenario
 
-    def _task_reset(self, qpos: np.ndarray, qvel: np.ndarray) -> None:
-        self._t = 0.0
-        self._flipped = False
-        self._t_flip = float(self.np_random.uniform(*self._flip_range))
-        self._t_unflip = self._t_flip + float(self.np_random.uniform(*self._hold_range))
-
-    def _lowest_point(self) -> float:
-        """Lowest z of the robot's collision geoms (boxes, capsules, spheres exactly)."""
-        m, d, g = self.model, self.data, self._flip_geoms
-        size = m.geom_size[g]
-        rz = np.abs(d.geom_xmat[g][:, 6:9])  # |R[2, :]|: z extent per local axis
-        typ = m.geom_type[g]
-        ext = m.geom_rbound[g].copy()
-        box = typ == mujoco.mjtGeom.mjGEOM_BOX
-        ext[box] = (rz[box] * size[box]).sum(axis=1)
-        cap = typ == mujoco.mjtGeom.mjGEOM_CAPSULE
-        ext[cap] = size[cap, 0] + rz[cap, 2] * size[cap, 1]
-        sph = typ == mujoco.mjtGeom.mjGEOM_SPHERE
-        ext[sph] = size[sph, 0]
-        return float((d.geom_xpos[g, 2] - ext).min())
-
-    def _flip(self) -> None:
-        """Turn the robot over about its heading axis (see the class docstring)."""
-        m, d, a = self.model, self.data, self._qadr
-        yaw = self._yaw
-        turn = np.array([0.0, math.cos(yaw), math.sin(yaw), 0.0])  # 180 deg about heading
-        quat = np.zeros(4)
-        mujoco.mju_mulQuat(quat, turn, d.qpos[a + 3 : a + 7].copy())
-        d.qpos[a + 3 : a + 7] = quat
-        d.qvel[:] = 0.0
-        mujoco.mj_kinematics(m, d)
-        d.qpos[a + 2] += self._clearance - self._lowest_point()
-        mujoco.mj_forward(m, d)
-
-    def _task_pre_step(self) -> None:
-        t = self._t
-        if not self._flipped and self._t_flip <= t < self._t_unflip:
-            self._flip()
-            self._flipped = True
-        elif self._flipped and t >= self._t_unflip:
-            self._flip()
-            self._flipped = False
-        self._t = t + self.dt
-
-    def _task_info(self) -> dict[str, Any]:
-        return {
-            "flipped": self._flipped,
-            "flip_time": self._t_flip,
-            "unflip_time": self._t_unflip,
-        }
-
-    def _task_reward(self, a: np.ndarray, k: dict[str, Any]) -> tuple[float, bool]:
-        ud = self.ud_true
-        e = self.joint_norm - self.posture
-        err = float(e @ e) / e.size
-        r_post = self._w_posture * ud * (1.0 - err / 4.0)
-        r_fwd = self._w_forward * (1.0 - ud) * k["forward_velocity"]
-        k["reward_posture"] = r_post
-        k["reward_forward"] = r_fwd
-        k["posture_error"] = err
-        return r_post + r_fwd, False
+    @property
+    def posture(self) -> np.ndarray:
+        """The note-7 posture in motor activations (``reflex_posture``)."""
+        return self.scenario.posture

@@ -6,9 +6,9 @@ import math
 from typing import Any
 
 import numpy as np
-from gymnasium import utils
 
 from amos_gym.envs.base import AmosEnv
+from amos_gym.envs.core import Info, Rows, Scenario
 
 #: Nominal forward speed (m/s): the paper's normal walking speed of AMOS-WD06 is 6.5 cm/s.
 NOMINAL_SPEED = 0.06
@@ -58,6 +58,68 @@ def command_target(command: str | tuple[float, float, float]) -> tuple[float, fl
             f"got {command}"
         )
     return t  # type: ignore[return-value]
+
+
+class WalkScenario(Scenario):
+    """The walking task of :class:`AmosWalkEnv` (its docstring is the specification)."""
+
+    def __init__(
+        self,
+        robot: str = "wd06",
+        command: str | tuple[float, float, float] = "forward",
+        linear_tracking_weight: float = 1.0,
+        yaw_tracking_weight: float = 0.5,
+        linear_sigma: float = 0.05,
+        yaw_sigma: float = 0.35,
+        include_command: bool = True,
+        **kwargs: Any,
+    ) -> None:
+        super().__init__(robot=robot, **kwargs)
+        self.random = isinstance(command, str) and command.lower() == "random"
+        if self.random:
+            self.command, self.command_name = COMMANDS["forward"], "forward"
+        else:
+            self.command = command_target(command)
+            self.command_name = command.lower() if isinstance(command, str) else "custom"
+        self.w_lin = float(linear_tracking_weight)
+        self.w_yaw = float(yaw_tracking_weight)
+        self.inv_sig_lin2 = 1.0 / float(linear_sigma) ** 2
+        self.inv_sig_yaw2 = 1.0 / float(yaw_sigma) ** 2
+        self.include_command = bool(include_command)
+
+    def obs_groups(self) -> dict[str, tuple[int, float, float]]:
+        return {"command": (3, -COMMAND_BOUND, COMMAND_BOUND)} if self.include_command else {}
+
+    def bind(self, rows: Rows) -> None:
+        self.commands = [self.command] * rows.n
+        self.names = [self.command_name] * rows.n
+        self._cmd = np.tile(np.asarray(self.command, dtype=float), (rows.n, 1))
+
+    def reset_row(self, rows: Rows, r: int, qpos, qvel, options) -> None:
+        if self.random:
+            name = RANDOM_COMMANDS[int(rows.rngs[r].integers(len(RANDOM_COMMANDS)))]
+            self.names[r], self.commands[r] = name, COMMANDS[name]
+            self._cmd[r] = COMMANDS[name]
+
+    def obs_values(self, r: int) -> np.ndarray:
+        return self._cmd[r].copy() if self.include_command else np.zeros(0)
+
+    def info(self, rows: Rows, idx: np.ndarray) -> Info:
+        return {
+            "command": self._cmd[idx].copy(),
+            "command_name": np.array([self.names[r] for r in idx.tolist()]),
+        }
+
+    def reward(self, rows: Rows, idx: np.ndarray, k: Info, a: np.ndarray):
+        cmd = self._cmd[idx]
+        ex = k["forward_velocity"] - cmd[:, 0]
+        ey = k["lateral_velocity"] - cmd[:, 1]
+        ew = k["yaw_rate"] - cmd[:, 2]
+        r_lin = self.w_lin * np.exp(-(ex * ex + ey * ey) * self.inv_sig_lin2)
+        r_yaw = self.w_yaw * np.exp(-(ew * ew) * self.inv_sig_yaw2)
+        k["reward_linear"] = r_lin
+        k["reward_yaw"] = r_yaw
+        return r_lin + r_yaw, np.zeros(len(idx), dtype=bool)
 
 
 class AmosWalkEnv(AmosEnv):
@@ -166,68 +228,13 @@ class AmosWalkEnv(AmosEnv):
     * v0: initial version.
     """
 
-    def __init__(
-        self,
-        robot: str = "wd06",
-        command: str | tuple[float, float, float] = "forward",
-        linear_tracking_weight: float = 1.0,
-        yaw_tracking_weight: float = 0.5,
-        linear_sigma: float = 0.05,
-        yaw_sigma: float = 0.35,
-        include_command: bool = True,
-        **kwargs: Any,
-    ) -> None:
-        self._random_command = isinstance(command, str) and command.lower() == "random"
-        if not self._random_command:
-            self._command = command_target(command)
-            self.command_name = command.lower() if isinstance(command, str) else "custom"
-        else:
-            self._command = COMMANDS["forward"]
-            self.command_name = "forward"
-        self._w_lin = float(linear_tracking_weight)
-        self._w_yaw = float(yaw_tracking_weight)
-        self._inv_sig_lin2 = 1.0 / float(linear_sigma) ** 2
-        self._inv_sig_yaw2 = 1.0 / float(yaw_sigma) ** 2
-        self._include_command = bool(include_command)
-        AmosEnv.__init__(self, robot=robot, **kwargs)
-        utils.EzPickle.__init__(
-            self,
-            robot=robot,
-            command=command,
-            linear_tracking_weight=linear_tracking_weight,
-            yaw_tracking_weight=yaw_tracking_weight,
-            linear_sigma=linear_sigma,
-            yaw_sigma=yaw_sigma,
-            include_command=include_command,
-            **kwargs,
-        )
+    scenario_class = WalkScenario
 
     @property
     def command(self) -> tuple[float, float, float]:
         """The current target (vx, vy, yaw_rate)."""
-        return self._command
+        return self.scenario.commands[0]
 
-    def _task_obs_groups(self) -> dict[str, tuple[int, float, float]]:
-        return {"command": (3, -COMMAND_BOUND, COMMAND_BOUND)} if self._include_command else {}
-
-    def _task_obs_values(self) -> np.ndarray:
-        return np.array(self._command) if self._include_command else np.zeros(0)
-
-    def _task_reset(self, qpos: np.ndarray, qvel: np.ndarray) -> None:
-        if self._random_command:
-            self.command_name = RANDOM_COMMANDS[int(self.np_random.integers(len(RANDOM_COMMANDS)))]
-            self._command = COMMANDS[self.command_name]
-
-    def _task_info(self) -> dict[str, Any]:
-        return {"command": self._command, "command_name": self.command_name}
-
-    def _task_reward(self, a: np.ndarray, k: dict[str, Any]) -> tuple[float, bool]:
-        cx, cy, cw = self._command
-        ex = k["forward_velocity"] - cx
-        ey = k["lateral_velocity"] - cy
-        ew = k["yaw_rate"] - cw
-        r_lin = self._w_lin * math.exp(-(ex * ex + ey * ey) * self._inv_sig_lin2)
-        r_yaw = self._w_yaw * math.exp(-(ew * ew) * self._inv_sig_yaw2)
-        k["reward_linear"] = r_lin
-        k["reward_yaw"] = r_yaw
-        return r_lin + r_yaw, False
+    @property
+    def command_name(self) -> str:
+        return self.scenario.names[0]

@@ -1,0 +1,95 @@
+"""Actuation: motor-neuron outputs -> position-servo targets, with servo latency.
+
+One code path for every env and every row of a batch. An action row is one motor output in
+[-1, 1] per leg joint in the contract's motor order (``TR1, CR1, FR1, ...``; with
+``drive_tail`` also ``tail_yaw, tail_pitch``); it is clipped to [-1, 1] and mapped linearly onto
+the robot's walking range of each joint (``RobotSpec.activation_to_target``: -1 -> ``act_low``,
++1 -> ``act_high``), the tail onto its control range. With ``servo_latency = L`` the servos
+receive the target of L control steps before (the start posture for the first L steps).
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from amos_gym.envs.scene import SceneIndex
+
+
+class Actuation:
+    """Checks action rows and maps them onto servo targets (see the module docstring)."""
+
+    def __init__(self, model: mujoco.MjModel, index: SceneIndex, drive_tail: bool) -> None:
+        r = index.robot
+        self.names: tuple[str, ...] = tuple(r.motor_names) + (
+            ("tail_yaw", "tail_pitch") if drive_tail else ()
+        )
+        self.n = len(self.names)
+        mid = 0.5 * (np.asarray(r.act_high) + np.asarray(r.act_low))
+        half = 0.5 * (np.asarray(r.act_high) - np.asarray(r.act_low))
+        if drive_tail:
+            lo, hi = [], []
+            for name in ("tail_yaw", "tail_pitch"):
+                aid = model.actuator(name).id
+                if model.actuator_ctrllimited[aid]:
+                    a, b = model.actuator_ctrlrange[aid]
+                else:
+                    a, b = model.jnt_range[model.actuator_trnid[aid, 0]]
+                lo.append(a)
+                hi.append(b)
+            mid = np.r_[mid, 0.5 * (np.array(hi) + np.array(lo))]
+            half = np.r_[half, 0.5 * (np.array(hi) - np.array(lo))]
+        probe = np.linspace(-1.0, 1.0, 5)[:, None] * np.ones((1, r.n_joints))
+        if not np.allclose(
+            r.activation_to_target(probe), mid[: r.n_joints] + probe * half[: r.n_joints]
+        ):
+            raise ValueError(f"{r.title}: activation_to_target is not the linear map this env uses")
+        self.mid, self.half = mid, half
+        self.ids = index.act_ids
+
+    def check(self, actions: np.ndarray) -> np.ndarray:
+        """Action rows (R, n) as float64; ValueError naming a wrong shape or NaN / inf entries."""
+        a = np.asarray(actions, dtype=np.float64)
+        if a.ndim != 2 or a.shape[1] != self.n:
+            want = f"(n_envs, {self.n})" if a.ndim == 2 else f"({self.n},)"
+            got = a.shape if a.ndim == 2 else a.shape[1:] if a.ndim > 2 else a.shape
+            raise ValueError(
+                f"action has shape {got}, expected {want} "
+                f"(one motor output per joint: {', '.join(self.names)})"
+            )
+        if not np.isfinite(a).all():
+            row = int(np.argwhere(~np.isfinite(a))[0, 0])
+            bad = "NaN" if np.isnan(a[row]).any() else "inf"
+            where = [self.names[i] for i in np.flatnonzero(~np.isfinite(a[row]))]
+            at = f" in row {row}" if a.shape[0] > 1 else ""
+            raise ValueError(f"action contains {bad} at {', '.join(where)}{at}")
+        return a
+
+    def targets(self, a: np.ndarray) -> np.ndarray:
+        """Servo targets (R, n) in rad of checked action rows (clipped to [-1, 1] first)."""
+        return np.clip(a, -1.0, 1.0) * self.half + self.mid
+
+
+class ServoDelay:
+    """Per-row FIFO of servo targets: a target takes effect ``latency`` control steps later."""
+
+    def __init__(self, rows: int, latency: int, width: int) -> None:
+        self.latency = int(latency)
+        self._buf = np.zeros((rows, self.latency, width))
+        self._head = np.zeros(rows, dtype=np.intp)
+
+    def reset(self, rows: np.ndarray, held: np.ndarray) -> None:
+        """Fill the queues of ``rows`` with the targets ``held`` (width,) (the start posture)."""
+        if self.latency:
+            self._buf[rows] = held
+            self._head[rows] = 0
+
+    def push(self, rows: np.ndarray, targets: np.ndarray) -> np.ndarray:
+        """Enqueue ``targets`` (len(rows), width); return the targets that take effect now."""
+        if not self.latency:
+            return targets
+        h = self._head[rows]
+        out = self._buf[rows, h].copy()
+        self._buf[rows, h] = targets
+        self._head[rows] = (h + 1) % self.latency
+        return out

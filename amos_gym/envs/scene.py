@@ -1,0 +1,231 @@
+"""Scene building: the compiled MuJoCo model of a task and the indices every step needs.
+
+:func:`build_model` compiles a robot scene through ``MjSpec`` and adds what the envs read: a
+tracking camera, a frame site with axis, velocimeter and gyro sensors, and a touch sensor on a
+box site around each trunk part (the contact cost's force); a task adds its own bodies through
+its ``edit_spec``. :class:`SceneIndex` holds the addresses of the compiled model (root joint,
+leg joints and servos, the ``home`` start state, the robot / obstacle geom table). Both are
+shared by the single env and the batched rows (:mod:`amos_gym.envs.core`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from amos_gym.robots import RobotSpec, asset_path
+
+#: Name of the tracking camera that the scene adds when the model has none.
+TRACK_CAMERA = "track"
+
+_GEOM_OTHER, _GEOM_FOOT, _GEOM_BODY, _GEOM_OBSTACLE = 0, 1, 2, 3
+
+
+def quat_yaw(w: float, x: float, y: float, z: float) -> float:
+    """Heading (rad) of a w, x, y, z quaternion: the yaw of its x-axis."""
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def resolve_xml(xml_file: str | Path) -> Path:
+    """A model file as a path, or a file name in ``assets/``."""
+    p = Path(xml_file).expanduser()
+    if p.exists():
+        return p.resolve()
+    try:
+        return Path(asset_path(str(xml_file)))
+    except FileNotFoundError:
+        raise OSError(
+            f"model file {xml_file!r} not found (neither as a path nor in assets/)"
+        ) from None
+
+
+def find_root(spec: mujoco.MjSpec) -> Any:
+    """The body that holds the free joint (the robot's trunk)."""
+    for body in spec.bodies:
+        for j in body.joints:
+            if j.type == mujoco.mjtJoint.mjJNT_FREE:
+                return body
+    raise ValueError("the model has no free-joint body (the robot's root)")
+
+
+def add_env_sensors(spec: mujoco.MjSpec, root: Any) -> None:
+    """Sensors the envs read in their one gather (names ``env_*``; the robot files are unchanged).
+
+    - a site ``env_frame`` at the root body's frame with ``framexaxis`` / ``frameyaxis`` /
+      ``framezaxis`` (gravity in the trunk frame = -(their world z components)),
+      ``velocimeter`` and ``gyro`` (trunk-frame linear and angular velocity);
+    - on every robot body with box collision geoms (trunk, WD06's front part), a box site
+      around them with a ``touch`` sensor ``env_touch_<body>``: the contact cost's force.
+    """
+    S = mujoco.mjtSensor
+    site = root.add_site(name="env_frame", pos=[0, 0, 0], size=[0.005, 0.005, 0.005], group=5)
+    obj = mujoco.mjtObj.mjOBJ_SITE
+    for kind, name in (
+        (S.mjSENS_FRAMEXAXIS, "env_xaxis"),
+        (S.mjSENS_FRAMEYAXIS, "env_yaxis"),
+        (S.mjSENS_FRAMEZAXIS, "env_zaxis"),
+        (S.mjSENS_VELOCIMETER, "env_vel"),
+        (S.mjSENS_GYRO, "env_gyro"),
+    ):
+        spec.add_sensor(name=name, type=kind, objtype=obj, objname=site.name)
+    pad = 0.004
+    stack = [root]
+    while stack:
+        body = stack.pop()
+        stack.extend(body.bodies)
+        boxes = [
+            g
+            for g in body.geoms
+            if g.type == mujoco.mjtGeom.mjGEOM_BOX and (g.contype or g.conaffinity)
+        ]
+        if not boxes:
+            continue
+        lo, hi = np.full(3, np.inf), np.full(3, -np.inf)
+        for g in boxes:
+            rot = np.zeros(9)
+            mujoco.mju_quat2Mat(rot, np.asarray(g.quat, dtype=np.float64))
+            ext = np.abs(rot.reshape(3, 3)) @ np.asarray(g.size, dtype=np.float64)
+            lo = np.minimum(lo, np.asarray(g.pos) - ext)
+            hi = np.maximum(hi, np.asarray(g.pos) + ext)
+        tsite = body.add_site(
+            name=f"env_touch_{body.name}",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            pos=list(0.5 * (lo + hi)),
+            size=list(0.5 * (hi - lo) + pad),
+            group=5,
+            rgba=[0, 0, 0, 0],
+        )
+        spec.add_sensor(
+            name=f"env_touch_{body.name}", type=S.mjSENS_TOUCH, objtype=obj, objname=tsite.name
+        )
+
+
+def build_model(
+    xml_path: str | Path,
+    edit_spec: Callable[[mujoco.MjSpec], None] | None = None,
+    width: int = 640,
+    height: int = 480,
+) -> mujoco.MjModel:
+    """Compile a scene with the env's camera and sensors and the task's bodies."""
+    spec = mujoco.MjSpec.from_file(str(xml_path))
+    root = find_root(spec)
+    if not any(c.name == TRACK_CAMERA for c in spec.cameras):
+        root.add_camera(
+            name=TRACK_CAMERA,
+            mode=mujoco.mjtCamLight.mjCAMLIGHT_TRACKCOM,
+            pos=[-0.6, -0.6, 0.45],
+            xyaxes=[0.7071, -0.7071, 0.0, 0.38, 0.38, 0.843],
+        )
+    add_env_sensors(spec, root)
+    if edit_spec is not None:
+        edit_spec(spec)
+    model = spec.compile()
+    model.vis.global_.offwidth = max(model.vis.global_.offwidth, width)
+    model.vis.global_.offheight = max(model.vis.global_.offheight, height)
+    return model
+
+
+@dataclass(eq=False)
+class SceneIndex:
+    """Addresses of a compiled scene that the steps use (built once per model)."""
+
+    robot: RobotSpec
+    root_body: int
+    qadr: int  # qpos address of the free joint (x, y, z, qw, qx, qy, qz)
+    vadr: int
+    jnt_qadr: np.ndarray  # leg joints, motor order
+    jnt_dofadr: np.ndarray
+    act_ids: np.ndarray  # driven actuators: leg servos in motor order (then the tail)
+    home_qpos: np.ndarray
+    home_ctrl: np.ndarray
+    mass: float
+    gravity: float
+    pair_obstacle: np.ndarray  # flat (ngeom * ngeom) int8: 1 where robot geom x obstacle geom
+    obstacle_first: int  # a contact can involve an obstacle only if a geom id reaches this
+    rp_site: int  # site of the rear IR sensor
+
+    @property
+    def weight(self) -> float:
+        return self.mass * self.gravity
+
+    @classmethod
+    def build(
+        cls,
+        model: mujoco.MjModel,
+        robot: RobotSpec,
+        drive_tail: bool = False,
+        obstacle_geoms: Sequence[int] = (),
+    ) -> SceneIndex:
+        m = model
+        free = [j for j in range(m.njnt) if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE]
+        root_jnt = free[0]
+        root_body = int(m.jnt_bodyid[root_jnt])
+        act = [m.actuator(name).id for name in robot.joint_names]
+        if drive_tail:
+            act += [m.actuator(name).id for name in ("tail_yaw", "tail_pitch")]
+        # Geom classes: feet (bodies of the touch sites), the rest of the robot, obstacles.
+        feet = {int(m.site_bodyid[m.sensor(f"contact_{leg.name}").objid[0]]) for leg in robot.legs}
+        robot_geom = m.body_rootid[m.geom_bodyid] == root_body
+        cls_ = np.full(m.ngeom, _GEOM_OTHER, dtype=np.int8)
+        cls_[robot_geom] = _GEOM_BODY
+        for g in np.flatnonzero(robot_geom):
+            if int(m.geom_bodyid[g]) in feet:
+                cls_[g] = _GEOM_FOOT
+        cls_[list(obstacle_geoms)] = _GEOM_OBSTACLE
+        rob = (cls_ == _GEOM_FOOT) | (cls_ == _GEOM_BODY)
+        obst = cls_ == _GEOM_OBSTACLE
+        pair = (rob[:, None] & obst[None, :]) | (obst[:, None] & rob[None, :])
+        ob = np.flatnonzero(obst)
+        tail = ob.size > 0 and bool(np.all(obst[ob.min() :]))
+        first = int(ob.min()) if tail else (m.ngeom if ob.size == 0 else 0)
+        # Start state: the "home" keyframe if there is one; servos hold its targets.
+        has_home = m.nkey > 0 and "home" in [m.key(k).name for k in range(m.nkey)]
+        home_qpos = m.key("home").qpos.copy() if has_home else m.qpos0.copy()
+        if has_home:
+            home_ctrl = m.key("home").ctrl.copy()
+        else:
+            home_ctrl = np.zeros(m.nu)
+            for aid in range(m.nu):
+                if m.actuator_trntype[aid] == mujoco.mjtTrn.mjTRN_JOINT:
+                    home_ctrl[aid] = home_qpos[m.jnt_qposadr[int(m.actuator_trnid[aid, 0])]]
+        return cls(
+            robot=robot,
+            root_body=root_body,
+            qadr=int(m.jnt_qposadr[root_jnt]),
+            vadr=int(m.jnt_dofadr[root_jnt]),
+            jnt_qadr=np.array([m.joint(j).qposadr[0] for j in robot.joint_names], np.intp),
+            jnt_dofadr=np.array([m.joint(j).dofadr[0] for j in robot.joint_names], np.intp),
+            act_ids=np.array(act, dtype=np.intp),
+            home_qpos=home_qpos,
+            home_ctrl=home_ctrl,
+            mass=float(m.body_subtreemass[root_body]),
+            gravity=float(np.linalg.norm(m.opt.gravity)),
+            pair_obstacle=pair.astype(np.int8).ravel(),
+            obstacle_first=first,
+            rp_site=int(m.sensor("IR_RP").objid[0]),
+        )
+
+    def obstacle_contacts(self, model: mujoco.MjModel, data: mujoco.MjData) -> int:
+        """Number of active contacts between a robot geom and an obstacle geom."""
+        if data.ncon == 0:
+            return 0
+        g = data.contact.geom
+        if int(g.max()) < self.obstacle_first:
+            return 0
+        return int(np.count_nonzero(self.pair_obstacle[g[:, 0] * model.ngeom + g[:, 1]]))
+
+    def set_yaw_xy(self, qpos: np.ndarray, x: float, y: float, yaw: float) -> None:
+        """Place the root at (x, y) and turn it by ``yaw`` about the world z-axis (in place)."""
+        a = self.qadr
+        qpos[a] = x
+        qpos[a + 1] = y
+        qz = np.array([math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
+        out = np.zeros(4)
+        mujoco.mju_mulQuat(out, qz, qpos[a + 3 : a + 7].copy())
+        qpos[a + 3 : a + 7] = out

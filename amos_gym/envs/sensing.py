@@ -1,0 +1,170 @@
+"""Sensing: raw MuJoCo ``sensordata`` rows -> the observation groups in the paper's units.
+
+One code path for every env and every row of a batch (:class:`Sensing.read` takes ``(R, nsd)``):
+
+==================  ==========  ===================================================================
+group               size        content
+==================  ==========  ===================================================================
+``joint_angles``    n_joints    ``(q - mid) / half`` of the action mapping, clipped to [-1, 1]
+``foot_contacts``   n_legs      touch force / (weight / half the legs), clipped to [0, 1]
+``ir``              7           IR FR, FL, R1, L1, R2, L2, RP: ``robot.ir_reading`` of the ray
+                                distance (0 = nothing in range), in [0, 1]
+``ud``              1           UD = (1 - z_world . z_trunk) / 2, 0 upright, 1 upside down
+``orientation``     3           gravity direction in the trunk frame (unit vector)
+``velocities``      6           trunk linear (m/s) and angular (rad/s) velocity, trunk frame
+task groups         ...         e.g. ``command`` (walking): per-row values set at reset
+==================  ==========  ===================================================================
+
+**Noise model** (``sensor_noise`` = sigma): every IR reading and the UD signal get zero-mean
+Gaussian noise of std sigma *after* the reading model, then are clipped into [0, 1]:
+``reading = clip(clean + N(0, sigma^2), 0, 1)``. So a ray that sees nothing reads
+``max(N(0, sigma^2), 0)``: mean ``sigma / sqrt(2 pi)``, std ``sigma sqrt(1/2 - 1/(2 pi))``.
+Each row draws its noise from its own generator (the env's ``np_random``), so a row's readings
+never depend on its batch neighbours.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+
+import mujoco
+import numpy as np
+
+from amos_gym.envs.scene import SceneIndex
+
+#: Observation groups of every env, in observation order (then the task's groups).
+BASE_GROUPS = ("joint_angles", "foot_contacts", "ir", "ud", "orientation", "velocities")
+
+
+def clear_ray_mean_std(sigma: float) -> tuple[float, float]:
+    """Mean and std of an IR reading of a ray that sees nothing, under the noise model."""
+    return sigma / math.sqrt(2.0 * math.pi), sigma * math.sqrt(0.5 - 0.5 / math.pi)
+
+
+class Sensing:
+    """The observation pipeline of one compiled scene (see the module docstring)."""
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        index: SceneIndex,
+        include: Mapping[str, bool],
+        task_groups: Mapping[str, tuple[int, float, float]],
+        sensor_noise: float,
+        max_qvel: float,
+    ) -> None:
+        m, r = model, index.robot
+        self.robot = r
+        self.sigma = float(sensor_noise)
+        nl = r.n_legs
+
+        def adr(name: str) -> int:
+            return int(m.sensor_adr[m.sensor(name).id])
+
+        mid = 0.5 * (np.asarray(r.act_high) + np.asarray(r.act_low))
+        half = 0.5 * (np.asarray(r.act_high) - np.asarray(r.act_low))
+        inv_half = 1.0 / np.where(half == 0, 1.0, half)
+        inv_load = 1.0 / max(index.weight * 2.0 / nl, 1e-9)
+        zx, zy, zz = adr("env_xaxis"), adr("env_yaxis"), adr("env_zaxis")
+        vel, gyro = adr("env_vel"), adr("env_gyro")
+        mq = 2.0 * float(max_qvel)
+        # name -> (sensordata indices, scale, offset, low, high); the IR entries are replaced by
+        # the reading model, the task groups by their per-row values.
+        groups: dict[str, tuple[list[int], object, object, float, float]] = {
+            "joint_angles": (
+                [adr(f"q_{j}") for j in r.joint_names],
+                inv_half,
+                -mid * inv_half,
+                -1,
+                1,
+            ),
+            "foot_contacts": ([adr(f"contact_{leg.name}") for leg in r.legs], inv_load, 0.0, 0, 1),
+            "ir": ([adr(f"IR_{x}") for x in r.ir_names], 1.0, 0.0, 0.0, 1.0),
+            "ud": ([adr("trunk_zaxis") + 2], -0.5, 0.5, 0.0, 1.0),
+            "orientation": ([zx + 2, zy + 2, zz + 2], -1.0, 0.0, -1.0, 1.0),
+            "velocities": ([vel, vel + 1, vel + 2, gyro, gyro + 1, gyro + 2], 1.0, 0.0, -mq, mq),
+        }
+        for name, (size, lo, hi) in task_groups.items():
+            groups[name] = ([0] * size, 0.0, 0.0, lo, hi)
+        idx, scale, offset, low, high = [], [], [], [], []
+        self.slices: dict[str, slice] = {}
+        for name, (ix, sc, of, lo, hi) in groups.items():
+            k = len(ix)
+            self.slices[name] = slice(len(idx), len(idx) + k)
+            idx += ix
+            scale.append(np.broadcast_to(np.asarray(sc, dtype=np.float64), (k,)))
+            offset.append(np.broadcast_to(np.asarray(of, dtype=np.float64), (k,)))
+            low.append(np.full(k, float(lo)))
+            high.append(np.full(k, float(hi)))
+        self._idx = np.array(idx, dtype=np.intp)
+        self._scale = np.concatenate(scale)
+        self._offset = np.concatenate(offset)
+        self.low = np.concatenate(low)
+        self.high = np.concatenate(high)
+        self.n = len(idx)
+        self._ir = self.slices["ir"]
+        self._ir_raw = self._idx[self._ir]
+        self._ud = self.slices["ud"].start
+        self._noisy = np.r_[np.arange(self._ir.start, self._ir.stop), self._ud]
+        self._task = [self.slices[name] for name in task_groups]
+        self.zaxis_z = adr("trunk_zaxis") + 2
+        self.touch = np.array(
+            [
+                adr(m.sensor(i).name)
+                for i in range(m.nsensor)
+                if m.sensor(i).name.startswith("env_touch_")
+            ],
+            dtype=np.intp,
+        )
+
+        structure, sel, start = {}, [], 0
+        for name, sl in self.slices.items():
+            if not include.get(name, True):
+                continue
+            structure[name] = slice(start, start + sl.stop - sl.start)
+            start += sl.stop - sl.start
+            sel.extend(range(sl.start, sl.stop))
+        self.structure: dict[str, slice] = structure
+        self._sel = None if len(sel) == self.n else np.array(sel, dtype=np.intp)
+        self.obs_low = self.low if self._sel is None else self.low[self._sel]
+        self.obs_high = self.high if self._sel is None else self.high[self._sel]
+
+    def read(
+        self,
+        sd: np.ndarray,
+        rngs: Sequence[np.random.Generator],
+        task_values: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Every group (R, n) from raw sensordata rows (R, nsd), with noise from ``rngs``."""
+        v = sd[:, self._idx]
+        v *= self._scale
+        v += self._offset
+        v[:, self._ir] = self.robot.ir_reading(sd[:, self._ir_raw])
+        np.clip(v, self.low, self.high, out=v)  # the clean readings
+        if self.sigma > 0.0:
+            k = self._noisy.size
+            v[:, self._noisy] += np.stack([g.normal(0.0, self.sigma, k) for g in rngs])
+            np.clip(v, self.low, self.high, out=v)
+        if task_values is not None:
+            start = 0
+            for sl in self._task:
+                w = sl.stop - sl.start
+                v[:, sl] = task_values[:, start : start + w]
+                start += w
+        return v
+
+    def observation(self, v: np.ndarray) -> np.ndarray:
+        """The included groups of ``v`` (R, n) -> (R, obs_dim)."""
+        return v if self._sel is None else v[:, self._sel]
+
+    def ud_true(self, sd: np.ndarray) -> np.ndarray:
+        """Noise-free UD of sensordata rows, (R,)."""
+        return 0.5 * (1.0 - np.clip(sd[:, self.zaxis_z], -1.0, 1.0))
+
+    def ir(self, v: np.ndarray) -> np.ndarray:
+        """The IR group of ``v``, (R, 7)."""
+        return v[:, self._ir]
+
+    def joint_norm(self, v: np.ndarray) -> np.ndarray:
+        return v[:, self.slices["joint_angles"]]

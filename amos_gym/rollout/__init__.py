@@ -1,0 +1,13 @@
+"""The evaluation floor: one episode loop, metrics of its traces, and the batched evaluator.
+
+- :func:`run_episode` runs a policy in one env and returns a :class:`Trace`;
+- :mod:`amos_gym.rollout.metrics` holds the metrics, pure functions of a Trace;
+- :func:`evaluate` steps a whole population over several seeds at once (:class:`Task`,
+  :class:`Evaluation`), with the same numbers as :func:`run_episode`.
+"""
+
+from amos_gym.rollout.episode import run_episode
+from amos_gym.rollout.evaluate import Evaluation, Task, evaluate
+from amos_gym.rollout.trace import Trace
+
+__all__ = ["Evaluation", "Task", "Trace", "evaluate", "run_episode"]
