@@ -11,19 +11,33 @@ id                          task (class)                                max step
 ``AmosWD06Reflex-v0``       turned upside down (``AmosReflexEnv``)      500         20
 ==========================  ==========================================  ==========  ========
 
-and the same with ``WD08``. Control runs at 25 Hz (dt = 0.04 s).
+and the same with ``WD08``. Control runs at 25 Hz (dt = 0.04 s). ``gym.make_vec(id, num_envs=N)``
+returns the batched :class:`~amos_gym.envs.vector.AmosVectorEnv` of the id (one process, the
+envs' own step on N rows).
 """
 
 from __future__ import annotations
 
 import gymnasium as gym
 
-#: Registered ids -> (entry point, max_episode_steps).
-TASKS: dict[str, tuple[str, int]] = {
-    "": ("amos_gym.envs.walk:AmosWalkEnv", 1000),
-    "Obstacles": ("amos_gym.envs.obstacles:AmosObstaclesEnv", 1500),
-    "Escape": ("amos_gym.envs.escape:AmosEscapeEnv", 750),
-    "Reflex": ("amos_gym.envs.reflex:AmosReflexEnv", 500),
+#: Registered ids -> (entry point, vector entry point, max_episode_steps).
+TASKS: dict[str, tuple[str, str, int]] = {
+    "": ("amos_gym.envs.walk:AmosWalkEnv", "amos_gym.envs.vector:AmosVectorEnv", 1000),
+    "Obstacles": (
+        "amos_gym.envs.obstacles:AmosObstaclesEnv",
+        "amos_gym.envs.vector:AmosObstaclesVectorEnv",
+        1500,
+    ),
+    "Escape": (
+        "amos_gym.envs.escape:AmosEscapeEnv",
+        "amos_gym.envs.vector:AmosEscapeVectorEnv",
+        750,
+    ),
+    "Reflex": (
+        "amos_gym.envs.reflex:AmosReflexEnv",
+        "amos_gym.envs.vector:AmosReflexVectorEnv",
+        500,
+    ),
 }
 ROBOTS: tuple[str, ...] = ("wd06", "wd08")
 
@@ -35,7 +49,7 @@ def env_ids() -> list[str]:
 
 def register_envs() -> None:
     """Register the environment ids with Gymnasium (idempotent)."""
-    for task, (entry_point, steps) in TASKS.items():
+    for task, (entry_point, vector_entry_point, steps) in TASKS.items():
         for robot in ROBOTS:
             env_id = f"Amos{robot.upper()}{task}-v0"
             if env_id in gym.registry:
@@ -43,6 +57,7 @@ def register_envs() -> None:
             gym.register(
                 id=env_id,
                 entry_point=entry_point,
+                vector_entry_point=vector_entry_point,
                 max_episode_steps=steps,
                 kwargs={"robot": robot},
             )
