@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import mujoco
 import numpy as np
@@ -86,10 +87,12 @@ def _clear(px: float, py: float, boxes: list, clearance: float) -> bool:
     return all(_box_distance(px, py, b) >= clearance for b in boxes)
 
 
+@lru_cache(maxsize=1024)
 def make_arena(seed: int, size: float = 3.0, n_boxes: tuple[int, int] = (3, 8)) -> Arena:
     """Build the arena of ``seed``: walls, an inner corner, a U dead end and scattered boxes.
 
-    A pure function: the same ``seed`` (and ``size``) always gives the same poses.
+    A pure function: the same ``seed`` (and ``size``) always gives the same poses (cached; the
+    arrays of the returned Arena are read-only).
     """
     rng = np.random.default_rng(int(seed))
     n = len(POOL)
@@ -168,6 +171,8 @@ def make_arena(seed: int, size: float = 3.0, n_boxes: tuple[int, int] = (3, 8)) 
         if _clear(x, y, boxes, START_CLEARANCE):
             start = (float(x), float(y), float(rng.uniform(-math.pi, math.pi)))
             break
+    for arr in (pos, quat, used):
+        arr.setflags(write=False)
     return Arena(int(seed), float(size), pos, quat, used, start)
 
 

@@ -17,11 +17,11 @@ from typing import Any
 import mujoco
 import numpy as np
 
-_WARN = (
+_WARN = [
     int(mujoco.mjtWarning.mjWARN_BADQPOS),
     int(mujoco.mjtWarning.mjWARN_BADQVEL),
     int(mujoco.mjtWarning.mjWARN_BADQACC),
-)
+]
 
 
 def default_threads() -> int:
@@ -84,12 +84,11 @@ class Physics:
         self.qvel2[r] = qv @ qv
         self.force[r] = d.actuator_force
         self.velocity[r] = d.actuator_velocity
-        w = d.warning
-        bad = False
-        for i in _WARN:
-            if w[i].number:
-                bad = True
-                w[i].number = 0  # cleared once reported
+        counts = d.warning.number
+        bad = bool(counts[_WARN].any())
+        if bad:
+            for i in _WARN:  # cleared once reported
+                d.warning[i].number = 0
         self.unstable[r] = bad
 
     def _run(self, rows: list[int], ctrl: np.ndarray, start: int) -> None:

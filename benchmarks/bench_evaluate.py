@@ -1,0 +1,175 @@
+"""Throughput of the evaluation floor against raw physics and against Gymnasium's vector envs.
+
+For WD06 walking (``AmosWD06-v0``, the locomotion controller) and the obstacle task
+(``AmosWD06Obstacles-v0``, the sensor-driven controller, IR noise 0.05), in one run on one
+machine, B = 64 candidates x 1 seed:
+
+- control steps per second of :func:`amos_gym.rollout.evaluate` with 1 and 2 threads;
+- the raw physics rate of the same steps: ``mj_step(nstep=frame_skip)`` from states recorded
+  during an evaluation, replayed with their controls on one core (``mj_setState`` included);
+- a plain loop of ``env.step`` on one env (the paper's policy in the loop);
+- ``gym.make_vec(..., vectorization_mode="async")`` with 2 and 8 envs (random actions);
+- the batched vector env (``gym.make_vec``) with 8 and 64 envs on 2 threads (random actions).
+
+Each figure is the best of ``--repeats`` runs (this VM's timings vary). The targets printed at
+the end are those of the evaluation-floor issue.
+
+Run: ``python benchmarks/bench_evaluate.py [--seconds 4] [--repeats 3]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import time
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+
+import amos_gym  # noqa: F401  (registers the ids)
+from amos_gym.control import LocomotionPolicy, SensorDrivenPolicy
+from amos_gym.envs.core import Rows
+from amos_gym.neural import ParameterSet
+from amos_gym.rollout import Task, evaluate
+from amos_gym.rollout.evaluate import make_policy, steps_of
+
+B = 64
+TASKS = {
+    "walking": Task("AmosWD06-v0", seconds=4.0, controller="forward"),
+    "obstacles": Task("AmosWD06Obstacles-v0", seconds=4.0, env_kwargs={"sensor_noise": 0.05}),
+}
+
+
+def population(n: int) -> list[ParameterSet]:
+    ps = ParameterSet()
+    lo, hi = ps.bounds(["cpg"])
+    rng = np.random.default_rng(0)
+    x = np.clip(ps.to_vector(["cpg"]) + 0.03 * (hi - lo) * rng.standard_normal((n, 10)), lo, hi)
+    return [ps.from_vector(v, ["cpg"]) for v in x]
+
+
+def best(fn, repeats: int) -> float:
+    """Best (largest) rate of ``repeats`` calls of ``fn`` (which returns a rate)."""
+    return max(fn() for _ in range(repeats))
+
+
+def evaluate_rate(task: Task, threads: int) -> float:
+    ev = evaluate(task, population(B), seeds=[0], threads=threads)
+    return ev.env_steps / ev.wall_time
+
+
+def raw_rate(task: Task) -> float:
+    """Replay the physics of a recorded evaluation, one core."""
+    rows = Rows(task.scenario(), B, threads=2)
+    values = np.stack([p.values for p in population(B)])
+    policy = make_policy(task, rows, values, None)
+    idx = np.arange(B)
+    obs, _ = rows.reset(idx, [np.random.default_rng(i) for i in range(B)])
+    spec = mujoco.mjtState.mjSTATE_INTEGRATION
+    size = mujoco.mj_stateSize(rows.model, spec)
+    states, ctrls = [], []
+    for _ in range(steps_of(task.seconds, rows.dt)):
+        for d in rows.datas:
+            s = np.empty(size)
+            mujoco.mj_getState(rows.model, d, s, spec)
+            states.append(s)
+        act, _ = policy.predict(obs)
+        obs, *_ = rows.step(idx, act)
+        ctrls.extend(d.ctrl.copy() for d in rows.datas)
+    rows.close()
+    m, d, n = rows.model, mujoco.MjData(rows.model), task.scenario().frame_skip
+    t = time.perf_counter()
+    for s, c in zip(states, ctrls, strict=True):
+        mujoco.mj_setState(m, d, s, spec)
+        d.ctrl[:] = c
+        mujoco.mj_step(m, d, nstep=n)
+    return len(states) / (time.perf_counter() - t)
+
+
+def env_loop_rate(task: Task) -> float:
+    env = task.make_env()
+    if task.controller == "sensor":
+        policy = SensorDrivenPolicy.from_env(env)
+    else:
+        policy = LocomotionPolicy(env.unwrapped.robot.name, pattern=task.controller)
+    obs, _ = env.reset(seed=0)
+    n = 0
+    t = time.perf_counter()
+    for _ in range(task.steps):
+        a, _ = policy.predict(obs)
+        obs, _, term, trunc, _ = env.step(a)
+        n += 1
+        if term or trunc:
+            break
+    rate = n / (time.perf_counter() - t)
+    env.close()
+    return rate
+
+
+def vector_rate(task: Task, n: int, mode: str | None, steps: int = 100) -> float:
+    kw = dict(task.env_kwargs)
+    if mode is None:
+        env = gym.make_vec(task.env_id, num_envs=n, threads=2, **kw)
+    else:
+        env = gym.make_vec(task.env_id, num_envs=n, vectorization_mode=mode, **kw)
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    acts = rng.uniform(-1, 1, (steps, *env.action_space.shape)).astype(np.float32)
+    env.step(acts[0])
+    t = time.perf_counter()
+    for a in acts:
+        env.step(a)
+    rate = steps * n / (time.perf_counter() - t)
+    env.close()
+    return rate
+
+
+def measure(task: Task, repeats: int) -> dict[str, float]:
+    """Every figure of one task (control steps per second)."""
+    return {
+        "raw physics, 1 core": best(lambda: raw_rate(task), repeats),
+        "evaluate, 1 thread": best(lambda: evaluate_rate(task, 1), repeats),
+        "evaluate, 2 threads": best(lambda: evaluate_rate(task, 2), repeats),
+        "env.step loop, 1 env": best(lambda: env_loop_rate(task), repeats),
+        "async vector env, 2 envs": best(lambda: vector_rate(task, 2, "async"), repeats),
+        "async vector env, 8 envs": best(lambda: vector_rate(task, 8, "async"), repeats),
+        "AmosVectorEnv, 8 envs, 2 threads": best(lambda: vector_rate(task, 8, None), repeats),
+        "AmosVectorEnv, 64 envs, 2 threads": best(lambda: vector_rate(task, 64, None), repeats),
+    }
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--seconds", type=float, default=4.0, help="episode length (s)")
+    ap.add_argument("--repeats", type=int, default=3, help="runs per figure (best is kept)")
+    args = ap.parse_args()
+    print(
+        f"{platform.processor() or platform.machine()}, {platform.python_version()}, "
+        f"mujoco {mujoco.__version__}, gymnasium {gym.__version__}; B = {B} x 1 seed, "
+        f"best of {args.repeats}; control steps per second"
+    )
+    for name, t in TASKS.items():
+        task = Task(t.env_id, args.seconds, t.controller, t.objective, t.env_kwargs)
+        r = measure(task, args.repeats)
+        print(f"\n{name} ({task.env_id}, controller {task.controller!r})")
+        for k, v in r.items():
+            print(f"  {k:36s} {v:9.0f}")
+        raw = r["raw physics, 1 core"]
+        ev1, ev2 = r["evaluate, 1 thread"], r["evaluate, 2 threads"]
+        vec8, async8 = r["AmosVectorEnv, 8 envs, 2 threads"], r["async vector env, 8 envs"]
+        checks = [
+            ("evaluate 2 threads / (2 x raw 1 core)", ev2 / (2 * raw), 0.8, ">="),
+            ("evaluate 2 threads / env.step loop", ev2 / r["env.step loop, 1 env"], 2.0, ">="),
+            ("evaluate 1 thread cost / raw cost", raw / ev1, 1.15, "<="),
+            ("AmosVectorEnv 8 / async 8", vec8 / async8, 2.0, ">="),
+        ]
+        for label, value, target, op in checks:
+            ok = value >= target if op == ">=" else value <= target
+            print(
+                f"  {label:44s} {value:6.2f}  (target {op} {target}: {'met' if ok else 'NOT met'})"
+            )
+
+
+if __name__ == "__main__":
+    main()
