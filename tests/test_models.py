@@ -10,7 +10,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from amos_gym.robots import IR_NAMES, asset_path, get_robot, ud_signal
+from amos_gym.contract import IR_NAMES
+from amos_gym.robots import asset_path, get_robot, ud_signal
 
 ROBOTS = ("wd06", "wd08")
 SETTLE_S = 1.0

@@ -3,22 +3,25 @@
 from __future__ import annotations
 
 import itertools
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
+from amos_gym.contract import SENSOR_NAMES, leg_layout
 from amos_gym.neural import (
     ACTIONS,
-    SENSOR_NAMES,
     LocomotionController,
     Network,
     ParameterSet,
+    Ref,
     SensorDrivenController,
-    leg_layout,
+    build_network,
 )
 from amos_gym.neural.analysis import hysteresis_sweep, period, phase_lead
 from amos_gym.neural.np3_train import XNOR_T, shipped_record, train_np3
 from amos_gym.neural.preprocessing import add_np1, add_np2, add_np4
+from amos_gym.neural.runner import NetworkRunner
 from amos_gym.neural.vrn import add_vrn
 
 
@@ -59,8 +62,6 @@ def _vrn_out(x_in: float, y_in: float) -> float:
     net.add_neuron("Y", "input")
     add_vrn(net, "L", x_src="X", y_src="Y")
     c = net.compile(ps.names, ["VRN_L.out"])
-    from amos_gym.neural.runner import NetworkRunner
-
     r = NetworkRunner(c, ps.values)
     for _ in range(10):
         o = r.step(np.array([[x_in, y_in]]))
@@ -155,8 +156,6 @@ def _np4_run(left: np.ndarray, right: np.ndarray) -> tuple[np.ndarray, np.ndarra
         net.add_neuron(s, "input")
     add_np4(net)
     c = net.compile(ps.names, ["NP4.o1", "NP4.o2"])
-    from amos_gym.neural.runner import NetworkRunner
-
     r = NetworkRunner(c, ps.values)
     o1, o2 = [], []
     for a, b in zip(left, right, strict=True):
@@ -387,8 +386,6 @@ def test_bad_input_errors():
 def test_edited_network_runs_in_the_controller():
     """Structure evolution edits the graph that runs: removing the I2 -> FTi synapses of the
     left legs releases their FTi oscillation in forward walking."""
-    from amos_gym.neural import build_network
-
     net, _ = build_network(6)
     edited = net.copy()
     for leg in ("L1", "L2", "L3"):
@@ -398,3 +395,240 @@ def test_edited_network_runs_in_the_controller():
     assert np.ptp(fti_left, axis=0).min() > 0.5
     assert np.all(fti_right < -0.95)
     assert ("I2", "FL1") in net.synapses  # the original is untouched
+
+
+# -- exact, row-independent stepping ------------------------------------------------------
+def _population(n: int, seed: int = 1, spread: float = 0.05) -> np.ndarray:
+    """``n`` parameter rows scattered around the defaults, inside the bounds."""
+    ps = ParameterSet()
+    lo, hi = ps.bounds()
+    rng = np.random.default_rng(seed)
+    return ps.stack(
+        np.clip(ps.to_vector() + rng.normal(0, spread, (n, len(ps))) * (hi - lo), lo, hi)
+    )
+
+
+def _roll(ctrl: SensorDrivenController, seq: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Motor outputs and full states of ``ctrl`` fed with ``seq`` (T, batch, 8)."""
+    m, o = [], []
+    for x in seq:
+        m.append(ctrl.step(x))
+        o.append(ctrl.runner.o.copy())
+    return np.array(m), np.array(o)
+
+
+def test_row_is_bitwise_independent_of_its_batch():
+    """Row 7 of a 64-row population equals the same individual alone (batch 1, per-individual
+    rows or shared parameters) and inside a batch of 5, bit for bit, over 500 steps."""
+    rows = _population(64)
+    seq = np.random.default_rng(2).uniform(0, 1, (500, 64, len(SENSOR_NAMES)))
+    m64, o64 = _roll(SensorDrivenController(6, params=rows, batch=64), seq)
+    m1, o1 = _roll(SensorDrivenController(6, params=rows[7:8]), seq[:, 7:8])
+    assert np.array_equal(m64[:, 7], m1[:, 0]) and np.array_equal(o64[:, 7], o1[:, 0])
+    ps7 = ParameterSet().from_vector(rows[7])
+    single = SensorDrivenController(6, params=ps7)
+    assert single.runner.shared
+    ms, os_ = _roll(single, seq[:, 7:8])
+    assert np.array_equal(ms, m1) and np.array_equal(os_, o1)
+    m5, _ = _roll(SensorDrivenController(6, params=rows[5:10], batch=5), seq[:, 5:10])
+    assert np.array_equal(m5[:, 2], m1[:, 0])
+    # a shared batch: every row is the single run
+    mb, _ = _roll(SensorDrivenController(6, params=ps7, batch=3), np.repeat(seq[:, 7:8], 3, 1))
+    assert all(np.array_equal(mb[:, i], ms[:, 0]) for i in range(3))
+
+
+def _reference(c, p: np.ndarray, seq: np.ndarray) -> np.ndarray:
+    """Eqs. 1-7 with a dense weight matrix, one individual: the states over ``seq`` (T, n_in)."""
+    w, b, g = c.dense_weights(p), c.biases(p), c.gains(p)
+    s = NetworkRunner(c, p).rest_state[0]
+    out = []
+    for u in seq:
+        s[: c.n_inputs] = u
+        a = w @ s + b
+        for k in range(len(g)):
+            a[c.mod_post[k]] += g[k] * s[c.mod_src[k]] * s[c.mod_pre[k]]
+        a[: c.n_inputs] = u
+        a[c.slices["tanh"]] = np.tanh(a[c.slices["tanh"]])
+        a[c.slices["sigmoid"]] = 1.0 / (1.0 + np.exp(-a[c.slices["sigmoid"]]))
+        s = a
+        out.append(s.copy())
+    return np.array(out)
+
+
+def test_large_fan_in_edit_agrees_with_dense_equations_and_across_rows():
+    """A structure edit that gives H1 a fan-in of 11 (and so H1 and H2, the modulated
+    neurons, different fan-ins) runs the same arithmetic in every row."""
+    net, _ = build_network(6, sensor_driven=True)
+    extra = ("NP1", "NP3", "NP4.o1", "NP4.o2", "I2", "I3", "H5", "H13", "TR1")
+    for k, pre in enumerate(extra):
+        net.connect(pre, "H1", 0.01 * (k + 1))
+    rows = _population(8, seed=4, spread=0.02)
+    seq = np.random.default_rng(5).uniform(0, 1, (300, 8, len(SENSOR_NAMES)))
+    batch = SensorDrivenController(6, params=rows, batch=8, network=net)
+    assert max(np.bincount(batch.compiled.syn_post)) >= 9
+    mb, ob = _roll(batch, seq)
+    m1, o1 = _roll(SensorDrivenController(6, params=rows[3], network=net), seq[:, 3:4])
+    assert np.array_equal(mb[:, 3], m1[:, 0]) and np.array_equal(ob[:, 3], o1[:, 0])
+    ref = _reference(batch.compiled, rows[3], seq[:100, 3])
+    np.testing.assert_allclose(ob[:100, 3], ref, rtol=0, atol=1e-9)
+
+
+def test_default_network_agrees_with_dense_equations():
+    c = SensorDrivenController(6)
+    seq = np.random.default_rng(6).uniform(0, 1, (100, 1, len(SENSOR_NAMES)))
+    _, o = _roll(c, seq)
+    ref = _reference(c.compiled, c.params.values, seq[:, 0])
+    np.testing.assert_allclose(o[:, 0], ref, rtol=0, atol=1e-9)
+
+
+# -- a population of networks of one topology ---------------------------------------------
+def _edited(k: int) -> Network:
+    """The sensor-driven network with edited numbers (and, for k = 2, a re-inserted synapse:
+    the same topology built in another order)."""
+    net, _ = build_network(6, sensor_driven=True)
+    e = net.copy()
+    if k >= 1:
+        e.connect("H13", "FL1", Ref("motor.fti_gain", 1.0 + 0.1 * k))  # replaces the weight
+        e.neurons["NP2"] = replace(e.neurons["NP2"], bias=Ref("np2.theta", 1.0, 0.05 * k))
+    if k == 2:
+        w = e.synapses[("H1", "H2")].weight
+        e.remove_synapse("H1", "H2")  # drops its modulation too
+        e.connect("H1", "H2", w)
+        e.modulate("H1", "H2", "NP2", Ref("cpg.mod_w21", 0.9))
+        e.modulations.reverse()
+    return e
+
+
+def test_population_of_networks_equals_single_runs():
+    nets = [_edited(k) for k in range(3)]
+    rows = _population(3, seed=8, spread=0.02)
+    seq = np.random.default_rng(9).uniform(0, 1, (300, 3, len(SENSOR_NAMES)))
+    pop = SensorDrivenController(6, params=rows, batch=3, network=nets)
+    mb, ob = _roll(pop, seq)
+    for i, net in enumerate(nets):
+        one = SensorDrivenController(6, params=rows[i], network=net)
+        m1, o1 = _roll(one, seq[:, i : i + 1])
+        assert np.array_equal(mb[:, i], m1[:, 0]), i
+        cols = [one.compiled.index[k] for k in pop.compiled.names]  # states by neuron name
+        assert np.array_equal(ob[:, i], o1[:, 0][:, cols]), i
+    assert not np.array_equal(mb[:, 0], mb[:, 1])  # the edits matter
+    # shared parameters, locomotion controller
+    loc = [_edited_locomotion(k) for k in range(3)]
+    b = LocomotionController(6, batch=3, network=loc, pattern="lal")
+    singles = [LocomotionController(6, network=n, pattern="lal") for n in loc]
+    for t in range(200):
+        out = b.step(modulation=0.4 if t > 100 else 0.0)
+        for i, s in enumerate(singles):
+            assert np.array_equal(out[i], s.step(modulation=0.4 if t > 100 else 0.0)[0])
+
+
+def _edited_locomotion(k: int) -> Network:
+    net, _ = build_network(6)
+    net.connect("H2", "H1", Ref("cpg.w12", 1.0, 0.05 * k))
+    return net
+
+
+def test_population_topology_mismatch_names_the_difference():
+    base = _edited(0)
+    other = base.copy()
+    other.remove_synapse("I2", "FL1")
+    with pytest.raises(
+        ValueError, match=r"synapse 'I2' -> 'FL1' is in network 0 but not in network 1"
+    ):
+        SensorDrivenController(6, batch=2, network=[base, other])
+    other = base.copy()
+    other.set_transfer("NP4.I1", "tanh")
+    with pytest.raises(ValueError, match=r"neuron 'NP4.I1' is 'linear' in network 0"):
+        SensorDrivenController(6, batch=2, network=[base, other])
+    other = base.copy()
+    other.modulations.pop()
+    with pytest.raises(ValueError, match="modulation of 'H1' -> 'H2' by 'NP2'"):
+        SensorDrivenController(6, batch=2, network=[base, other])
+    with pytest.raises(ValueError, match="3 networks for a batch of 2"):
+        SensorDrivenController(6, batch=2, network=[base] * 3)
+
+
+# -- neurons that a structure edit may remove ---------------------------------------------
+def test_missing_neurons_give_clear_errors_only_where_needed():
+    net, _ = build_network(6, sensor_driven=True)
+    cut = net.copy()
+    cut.remove_neuron("NP3")
+    c = SensorDrivenController(6, network=cut)
+    c.step(np.full(len(SENSOR_NAMES), 0.2))
+    pre = c.preprocessing()
+    assert "NP3" not in pre and "NP4.o1" in pre and "I1" in pre
+    with pytest.raises(ValueError, match=r"network has no neuron 'NP3'"):
+        c.signal("NP3")
+    nocpg = net.copy()
+    nocpg.remove_neuron("H1")
+    c = SensorDrivenController(6, network=nocpg)
+    c.reset()  # the rest state needs no CPG
+    c.step(np.zeros(len(SENSOR_NAMES)))
+    with pytest.raises(ValueError, match=r"no neuron 'H1' \(required for reset\(seed"):
+        c.reset(seed=1)
+    nomotor = net.copy()
+    nomotor.remove_neuron("TR1")
+    with pytest.raises(ValueError, match=r"no neuron 'TR1' \(required for the motor outputs\)"):
+        SensorDrivenController(6, network=nomotor)
+    # an input unit that an edit removed is skipped; an extra one cannot be driven
+    loc, _ = build_network(6)
+    loc.remove_neuron("I3")
+    m = LocomotionController(6, network=loc, pattern="lal")
+    assert m.inputs.shape == (1, 5) and np.all(np.isfinite(m.step()))
+    loc.add_neuron("X", "input")
+    with pytest.raises(ValueError, match=r"cannot drive the network's input units \['X'\]"):
+        LocomotionController(6, network=loc)
+
+
+# -- clamping outputs, seeded resets ------------------------------------------------------
+def test_set_outputs_feeds_the_next_step():
+    seq = np.random.default_rng(3).uniform(0, 1, (40, 3, len(SENSOR_NAMES)))
+    a, b = SensorDrivenController(6, batch=3), SensorDrivenController(6, batch=3)
+    for x in seq[:20]:
+        a.step(x)
+        b.step(x)
+    a.set_outputs(["NP4.o1", "NP4.o2"], np.array([[1.0, -1.0]]), np.array([False, True, False]))
+    i1, i2 = b.compiled.index["NP4.o1"], b.compiled.index["NP4.o2"]
+    b.runner.o[1, [i1, i2]] = [1.0, -1.0]
+    assert a.signal("NP4.o1")[1] == 1.0 and a.signal("NP4.o2")[0] == b.signal("NP4.o2")[0]
+    for x in seq[20:]:
+        assert np.array_equal(a.step(x), b.step(x))
+    a.set_outputs(["H1"], np.array([0.5]))  # one value for every row
+    assert np.all(a.signal("H1") == 0.5)
+    with pytest.raises(ValueError, match="'NP9'"):
+        a.set_outputs(["NP9"], np.zeros((3, 1)))
+    with pytest.raises(ValueError, match="shape"):
+        a.set_outputs(["H1", "H2"], np.zeros((2, 2)), [0])
+    with pytest.raises(ValueError, match="NaN"):
+        a.set_outputs(["H1"], np.array([np.nan]))
+    with pytest.raises(ValueError, match="rows"):
+        a.set_outputs(["H1"], np.zeros((1, 1)), [3])
+
+
+def test_reset_rows_with_seeds_matches_single_seeded_resets():
+    b = LocomotionController(6, batch=4, pattern="forward")
+    for _ in range(30):
+        b.step()
+    b.reset_rows(np.array([1, 3]), seeds=[5, None])
+    s5 = LocomotionController(6)
+    s5.reset(seed=5)
+    rest = LocomotionController(6)
+    np.testing.assert_array_equal(b.runner.o[1], s5.runner.o[0])
+    np.testing.assert_array_equal(b.runner.o[3], rest.runner.o[0])
+    for _ in range(50):
+        out = b.step()
+        assert np.array_equal(out[1], s5.step()[0]) and np.array_equal(out[3], rest.step()[0])
+    with pytest.raises(ValueError, match="seeds"):
+        b.reset_rows([0, 1], seeds=[1])
+
+
+def test_policy_reset_accepts_a_seed():
+    from amos_gym.control import LocomotionPolicy, SensorDrivenPolicy
+
+    for pol in (SensorDrivenPolicy("wd06"), LocomotionPolicy("wd08")):
+        ref = type(pol.controller)(pol.robot.n_legs)
+        ref.reset(seed=7)
+        pol.reset(seed=7)
+        np.testing.assert_array_equal(pol.controller.runner.o, ref.runner.o)
+        pol.reset()
+        np.testing.assert_array_equal(pol.controller.runner.o, pol.controller.runner.rest_state)

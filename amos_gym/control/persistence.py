@@ -13,10 +13,12 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from amos_gym.contract import CONTROL_DT
 from amos_gym.control.policies import ParamsArg, SensorDrivenPolicy
 from amos_gym.neural import SensorDrivenController
 
-DT = 0.04  # the paper's 25 Hz control period (s)
+#: NP4's outputs, the state that a held turn sets (o1 on: turn right, o2 on: turn left).
+NP4_OUTPUTS = ("NP4.o1", "NP4.o2")
 #: Default heading change (deg) that a persistent turn must reach before it is released.
 PERSIST_DEG = 90.0
 #: Longest a persistent turn may be held (s), in case the robot cannot turn.
@@ -52,7 +54,7 @@ class PersistentTurnPolicy(SensorDrivenPolicy):
         min_turn_deg: float = PERSIST_DEG,
         max_lock_s: float = PERSIST_MAX_S,
         clear_release_s: float = PERSIST_CLEAR_S,
-        dt: float = DT,
+        dt: float = CONTROL_DT,
         enabled: bool = True,
     ) -> None:
         super().__init__(robot, params=params, observation_structure=observation_structure)
@@ -92,14 +94,14 @@ class PersistentTurnPolicy(SensorDrivenPolicy):
 
     def _make(self, batch: int) -> SensorDrivenController:
         c = super()._make(batch)
-        self._i_o1 = c.compiled.index["NP4.o1"]
-        self._i_o2 = c.compiled.index["NP4.o2"]
+        for name in NP4_OUTPUTS:
+            c.index_of(name, "PersistentTurnPolicy")
         if getattr(self, "_locked", None) is None or self._locked.shape[0] != batch:
             self._init_state(batch)
         return c
 
-    def reset(self) -> None:
-        super().reset()
+    def reset(self, seed: int | None = None) -> None:
+        super().reset(seed)
         self._init_state(self.controller.batch)
 
     def _batch(self, obs: np.ndarray, episode_start: np.ndarray | None) -> tuple[np.ndarray, bool]:
@@ -121,8 +123,7 @@ class PersistentTurnPolicy(SensorDrivenPolicy):
         if not self.enabled:
             return out
         self.heading += obs2[:, self._wz] * self.dt
-        o = self.controller.runner.o
-        o1, o2 = o[:, self._i_o1], o[:, self._i_o2]
+        o1, o2 = (self.controller.signal(k) for k in NP4_OUTPUTS)
         # NP4's own turn: +1 right (o1 on, I5 = 1), -1 left (o2 on), 0 none or both (backward)
         free = np.where(
             (o1 > 0.0) & (o2 <= 0.0), 1.0, np.where((o2 > 0.0) & (o1 <= 0.0), -1.0, 0.0)
@@ -147,9 +148,9 @@ class PersistentTurnPolicy(SensorDrivenPolicy):
         force = lk & (free == -self._dir)  # NP4 reverses the turn too early: ping-pong
         if force.any():
             rows = np.flatnonzero(force)
-            o[rows, self._i_o1] = self._dir[rows]
-            o[rows, self._i_o2] = -self._dir[rows]
-            free[rows] = self._dir[rows]
+            d = self._dir[rows]
+            self.controller.set_outputs(NP4_OUTPUTS, np.column_stack([d, -d]), rows)
+            free[rows] = d
             self.forced += len(rows)
         self._prev = free
         return out

@@ -16,8 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
+from amos_gym.contract import SENSOR_NAMES
 from amos_gym.neural import LocomotionController, ParameterSet, SensorDrivenController
-from amos_gym.neural.preprocessing import SENSOR_NAMES
 from amos_gym.robots import RobotSpec, get_robot
 
 ParamsArg = ParameterSet | str | Path | Mapping[str, float] | None
@@ -64,8 +64,10 @@ class _Policy:
     def motor_names(self) -> tuple[str, ...]:
         return self.controller.motor_names
 
-    def reset(self) -> None:
-        self.controller.reset()
+    def reset(self, seed: int | None = None) -> None:
+        """Back to the controller's rest state; with a seed, the CPG starts at a seeded random
+        point (see ``LocomotionController.reset``)."""
+        self.controller.reset(seed)
 
     def _batch(self, obs: np.ndarray, episode_start: np.ndarray | None) -> tuple[np.ndarray, bool]:
         obs = np.asarray(obs, dtype=float)

@@ -29,6 +29,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
+from amos_gym.contract import CONTROL_DT
+
 #: Length (s) of a stuck window.
 STUCK_WINDOW = 20.0
 #: Radius (m) around the window's mean position that every position of a stuck window lies in.
@@ -98,7 +100,7 @@ class StuckTracker:
     def __init__(
         self,
         rows: int = 1,
-        dt: float = 0.04,
+        dt: float = CONTROL_DT,
         window: float = STUCK_WINDOW,
         radius: float = STUCK_RADIUS,
         capacity: int | None = None,

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from amos_gym.contract import CONTROL_HZ
 from amos_gym.neural.graph import Network
 from amos_gym.neural.params import ParameterSet
 from amos_gym.neural.runner import NetworkRunner
@@ -30,7 +31,8 @@ def phase_lead(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.angle(fa[k] / fb[k]))
 
 
-def frequency_hz(x: np.ndarray, rate_hz: float = 25.0) -> float:
+def frequency_hz(x: np.ndarray, rate_hz: float = CONTROL_HZ) -> float:
+    """Frequency (Hz) of a signal sampled once per control step."""
     return rate_hz / period(x)
 
 

@@ -1,8 +1,9 @@
 """Network-level controllers: the locomotion network and the sensor-driven network.
 
 Both step a batch of individuals at once (batch axis first) and return the motor-neuron
-outputs of shape ``(batch, n_motors)`` in the order of :func:`amos_gym.neural.legs.motor_names`
-(``TR1, CR1, FR1, ..., TL1, CL1, FL1, ...``). They know nothing of robots or environments.
+outputs of shape ``(batch, n_motors)`` in the order of :func:`amos_gym.contract.motor_names`
+(``TR1, CR1, FR1, ..., TL1, CL1, FL1, ...``), one step per control step (``CONTROL_HZ``).
+They know nothing of robots or environments.
 """
 
 from __future__ import annotations
@@ -11,13 +12,14 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from amos_gym.neural.graph import CompiledNetwork, Network
-from amos_gym.neural.legs import leg_layout
+from amos_gym.contract import SENSOR_NAMES, leg_layout
+from amos_gym.neural.graph import CompiledNetwork, Network, topology_difference
 from amos_gym.neural.network import MODULATOR, build_network
 from amos_gym.neural.params import ParameterSet
 from amos_gym.neural.patterns import INPUT_NAMES, check_inputs, pattern_inputs
-from amos_gym.neural.preprocessing import SENSOR_NAMES
 from amos_gym.neural.runner import NetworkRunner
+
+_MIN, _MAX = np.minimum.reduce, np.maximum.reduce
 
 ParamsLike = ParameterSet | np.ndarray | Sequence[ParameterSet] | None
 
@@ -40,41 +42,158 @@ def _param_rows(params: ParamsLike, batch: int) -> tuple[ParameterSet, np.ndarra
     return rows[0], np.stack([p.values for p in rows])
 
 
+def _missing(name: str, purpose: str) -> ValueError:
+    return ValueError(f"network has no neuron {name!r} (required for {purpose})")
+
+
 class _NetworkController:
-    def __init__(self, net: Network, motors: tuple[str, ...], params: ParamsLike, batch: int):
+    """Common part of the controllers: one compiled network stepped for a batch of rows.
+
+    ``network`` is one :class:`Network` for every row, or a sequence of ``batch`` networks
+    of one topology (see :func:`~amos_gym.neural.graph.topology_difference`) whose weights,
+    biases and gains differ: row i runs network i's numbers with row i's parameters.
+    ``network`` is then network 0 (its compiled order is the state's), ``networks`` all.
+    """
+
+    def __init__(
+        self,
+        network: Network | Sequence[Network],
+        motors: tuple[str, ...],
+        params: ParamsLike,
+        batch: int,
+    ) -> None:
         if not isinstance(batch, int | np.integer) or batch < 1:
             raise ValueError(f"batch must be a positive integer, got {batch!r}")
         self.batch = int(batch)
+        nets = [network] if isinstance(network, Network) else list(network)
+        if not nets or not all(isinstance(n, Network) for n in nets):
+            raise ValueError("network must be a Network or a non-empty sequence of Networks")
+        if len(nets) not in (1, self.batch):
+            raise ValueError(f"got {len(nets)} networks for a batch of {self.batch}")
+        net = nets[0]
+        for m in motors:
+            if m not in net.neurons:
+                raise _missing(m, "the motor outputs")
+        for i, other in enumerate(nets[1:], start=1):
+            diff = topology_difference(net, other, ("network 0", f"network {i}"))
+            if diff is not None:
+                raise ValueError(f"the networks must share one topology: {diff}")
         self.network = net
+        self.networks: tuple[Network, ...] = tuple(nets)
         self.params, values = _param_rows(params, self.batch)
         self.compiled: CompiledNetwork = net.compile(self.params.names, motors)
-        self.runner = NetworkRunner(self.compiled, values, self.batch)
+        if len(nets) == 1:
+            self.runner = NetworkRunner(self.compiled, values, self.batch)
+        else:
+            if not np.all(np.isfinite(values)):
+                raise ValueError("params contain NaN or inf")
+            if values.ndim == 2 and values.shape[0] != self.batch:
+                raise ValueError(f"params has {values.shape[0]} rows but batch is {self.batch}")
+            rows = np.broadcast_to(values, (self.batch, values.shape[-1]))
+            per_row = [self.compiled.numbers(rows[i], nets[i]) for i in range(self.batch)]
+            w, b, g = (np.stack(x) for x in zip(*per_row, strict=True))
+            self.runner = NetworkRunner.from_numbers(self.compiled, w, b, g, self.batch)
         self.motor_names = motors
         self.n_motors = len(motors)
         self._out = self.compiled.output_index
-        self._cpg = [self.compiled.index["H1"], self.compiled.index["H2"]]
+
+    def index_of(self, name: str, required_for: str | None = None) -> int:
+        """Index of the neuron ``name`` in :attr:`compiled` (columns of ``runner.o``).
+
+        A missing neuron raises ValueError (naming ``required_for``, the feature that needs it).
+        """
+        i = self.compiled.index.get(name)
+        if i is None:
+            if required_for:
+                raise _missing(name, required_for)
+            raise ValueError(f"network has no neuron {name!r}")
+        return i
+
+    def _rows(self, rows: np.ndarray | Sequence[int] | None) -> np.ndarray:
+        """Row indices from a boolean mask of shape (batch,), indices or None (every row)."""
+        if rows is None:
+            return np.arange(self.batch)
+        r = np.asarray(rows)
+        if r.dtype == bool:
+            if r.shape != (self.batch,):
+                raise ValueError(f"a row mask must have shape ({self.batch},), got {r.shape}")
+            return np.flatnonzero(r)
+        r = r.reshape(-1)
+        if r.size and (
+            not np.issubdtype(r.dtype, np.integer) or r.min() < -self.batch or r.max() >= self.batch
+        ):
+            raise ValueError(f"rows must be indices in [0, {self.batch}) or a mask, got {rows!r}")
+        return r.astype(np.intp)
 
     def reset(self, seed: int | None = None) -> None:
-        """Back to the resting state; with a seed, the CPG starts at a seeded random point
-        (uniform in [-0.2, 0.2] per individual), so that episodes differ reproducibly."""
+        """Back to the resting state; with a seed, the CPG (H1, H2) starts at a seeded random
+        point, uniform in [-0.2, 0.2] per row, so that episodes differ reproducibly."""
+        if seed is None:
+            self.runner.reset()
+            return
+        cpg = self._cpg_index()
         self.runner.reset()
-        if seed is not None:
-            rng = np.random.default_rng(seed)
-            self.runner.o[:, self._cpg] = rng.uniform(-0.2, 0.2, (self.batch, 2))
+        rng = np.random.default_rng(seed)
+        self.runner.o[:, cpg] = rng.uniform(-0.2, 0.2, (self.batch, 2))
 
-    def reset_rows(self, rows: np.ndarray) -> None:
-        """Reset only the individuals selected by ``rows`` (e.g. envs whose episode ended)."""
-        self.runner.reset_rows(rows)
+    def reset_rows(
+        self, rows: np.ndarray | Sequence[int], seeds: Sequence[int | None] | None = None
+    ) -> None:
+        """Reset only the rows selected by ``rows`` (a boolean mask or indices; e.g. envs whose
+        episode ended). With ``seeds`` (one per selected row, None: the rest state), each row
+        starts as a batch-1 controller after ``reset(seed)``."""
+        idx = self._rows(rows)
+        self.runner.reset_rows(idx)
+        if seeds is None:
+            return
+        seeds = list(seeds)
+        if len(seeds) != len(idx):
+            raise ValueError(f"got {len(seeds)} seeds for {len(idx)} rows")
+        cpg = self._cpg_index() if any(s is not None for s in seeds) else None
+        for r, seed in zip(idx, seeds, strict=True):
+            if seed is not None:
+                start = np.random.default_rng(seed).uniform(-0.2, 0.2, (1, 2))
+                self.runner.o[r, cpg] = start[0]
+
+    def _cpg_index(self) -> list[int]:
+        return [self.index_of(h, "reset(seed=...)") for h in ("H1", "H2")]
 
     def signal(self, name: str) -> np.ndarray:
         """The current output of a named neuron (e.g. ``"H13"``, ``"NP4.o1"``), shape (batch,)."""
-        try:
-            return self.runner.o[:, self.compiled.index[name]].copy()
-        except KeyError:
-            raise KeyError(f"no neuron {name!r} in this network") from None
+        return self.runner.o[:, self.index_of(name)].copy()
+
+    def set_outputs(
+        self,
+        names: Sequence[str],
+        values: np.ndarray,
+        rows: np.ndarray | Sequence[int] | None = None,
+    ) -> None:
+        """Overwrite the current outputs of the neurons ``names`` in the selected rows.
+
+        The new outputs feed the next step, as if the neurons had produced them (e.g. to hold
+        NP4's state). ``values`` has shape (n_rows, len(names)), or (len(names),) for the same
+        values in every selected row; ``rows`` is a boolean mask of shape (batch,), indices, or
+        None for every row.
+        """
+        if isinstance(names, str):
+            raise ValueError("names must be a sequence of neuron names, not a string")
+        cols = [self.index_of(n) for n in names]
+        idx = self._rows(rows)
+        v = np.asarray(values, dtype=float)
+        if v.shape == (len(cols),):
+            v = np.broadcast_to(v, (len(idx), len(cols)))
+        if v.shape != (len(idx), len(cols)):
+            raise ValueError(
+                f"values must have shape ({len(idx)}, {len(cols)}) or ({len(cols)},) for "
+                f"{len(idx)} rows and the neurons {list(names)}, got {np.shape(values)}"
+            )
+        if not np.all(np.isfinite(v)):
+            raise ValueError("values contain NaN or inf")
+        self.runner.o[np.ix_(idx, cols)] = v
 
     def _step(self, u: np.ndarray) -> np.ndarray:
-        return self.runner.step(u)[:, self._out]
+        o = self.runner.step(u)[:, self._out]
+        return o.copy() if isinstance(self._out, slice) else o
 
 
 class LocomotionController(_NetworkController):
@@ -83,7 +202,8 @@ class LocomotionController(_NetworkController):
     Driven by a Table 1 pattern (``pattern="forward"``) or by the inputs I1..I5 directly,
     and by the CPG modulation signal ``modulation`` (o_NP2 of Eqs. 5-7, in [0, 1]).
     Patterns and inputs may be given per individual. ``network`` runs an edited copy of
-    ``build_network(legs)`` (structure evolution); it must keep the motor neurons.
+    ``build_network(legs)`` (structure evolution), or one such network per row; it must keep
+    the motor neurons. Input units that an edit removed are skipped (nothing reads them).
     """
 
     def __init__(
@@ -92,22 +212,27 @@ class LocomotionController(_NetworkController):
         params: ParamsLike = None,
         batch: int = 1,
         pattern: str | Sequence[str] | None = "forward",
-        network: Network | None = None,
+        network: Network | Sequence[Network] | None = None,
     ) -> None:
         leg_layout(legs)  # validates the leg count
         net, motors = build_network(legs, sensor_driven=False)
-        super().__init__(network or net, motors, params, batch)
+        super().__init__(net if network is None else network, motors, params, batch)
         self.legs = legs
         self._u = np.zeros((self.batch, self.compiled.n_inputs))
-        self._in = [self.compiled.index[n] for n in INPUT_NAMES]
-        self._mod = self.compiled.index[MODULATOR]
+        self._inputs = np.zeros((self.batch, len(INPUT_NAMES)))
+        self._modulation = np.zeros(self.batch)
+        cols = _input_columns(self.compiled, (*INPUT_NAMES, MODULATOR), "LocomotionController")
+        have = [(k, c) for k, c in enumerate(cols[:-1]) if c is not None]
+        self._in_k = np.array([k for k, _ in have], dtype=np.intp)  # I1..I5 columns present
+        self._in = np.array([c for _, c in have], dtype=np.intp)  # and their input units
+        self._mod = cols[-1]
         if pattern is not None:
             self.set_pattern(pattern)
 
     @property
     def inputs(self) -> np.ndarray:
         """The current I1..I5, shape (batch, 5)."""
-        return self._u[:, self._in].copy()
+        return self._inputs.copy()
 
     def set_pattern(self, pattern: str | Sequence[str]) -> None:
         if isinstance(pattern, str):
@@ -119,13 +244,16 @@ class LocomotionController(_NetworkController):
         self.set_inputs(np.stack([pattern_inputs(p) for p in names]))
 
     def set_inputs(self, inputs: np.ndarray) -> None:
-        self._u[:, self._in] = check_inputs(inputs, self.batch)
+        self._inputs[:] = check_inputs(inputs, self.batch)
+        self._u[:, self._in] = self._inputs[:, self._in_k]
 
     def set_modulation(self, modulation: float | np.ndarray) -> None:
         m = np.broadcast_to(np.asarray(modulation, dtype=float), (self.batch,))
         if not np.all(np.isfinite(m)) or np.any((m < 0.0) | (m > 1.0)):
             raise ValueError(f"modulation (o_NP2) must be finite and in [0, 1], got {modulation}")
-        self._u[:, self._mod] = m
+        self._modulation[:] = m
+        if self._mod is not None:
+            self._u[:, self._mod] = m
 
     def step(
         self,
@@ -134,7 +262,7 @@ class LocomotionController(_NetworkController):
         pattern: str | Sequence[str] | None = None,
         modulation: float | np.ndarray | None = None,
     ) -> np.ndarray:
-        """One 25 Hz update; returns the motor outputs (batch, n_motors) in [-1, 1]."""
+        """One control step (1 / CONTROL_HZ); returns the motor outputs (batch, n_motors)."""
         if pattern is not None:
             self.set_pattern(pattern)
         if inputs is not None:
@@ -144,13 +272,44 @@ class LocomotionController(_NetworkController):
         return self._step(self._u)
 
 
+def _input_columns(net: CompiledNetwork, names: Sequence[str], who: str) -> list[int | None]:
+    """Input-unit index of each name (None: not in the network); other input units and
+    non-input neurons of those names are errors, since the controller could not drive them."""
+    inputs = set(net.input_names)
+    extra = sorted(inputs - set(names))
+    if extra:
+        raise ValueError(f"{who} cannot drive the network's input units {extra}")
+    for n in names:
+        if n in net.index and n not in inputs:
+            raise ValueError(
+                f"{who}: neuron {n!r} must be an input unit, it is {net.transfers[net.index[n]]!r}"
+            )
+    return [net.index[n] if n in inputs else None for n in names]
+
+
+#: The preprocessing signals of :meth:`SensorDrivenController.preprocessing` (Fig. 28).
+PREPROCESSING_SIGNALS = (
+    "NP1",
+    "NP2",
+    "NP3.L2",
+    "NP3.R2",
+    "NP3",
+    "NP4.I1",
+    "NP4.I2",
+    "NP4.o1",
+    "NP4.o2",
+    *INPUT_NAMES,
+)
+
+
 class SensorDrivenController(_NetworkController):
     """The sensor-driven neural control (paper Sects. 5-6, Fig. 28).
 
     Sensor readings (all in [0, 1], :data:`SENSOR_NAMES`) pass through NP1..NP4, whose
     outputs set I1..I5 and the CPG modulation. ``step`` takes an array of shape (8,) or
     (batch, 8) in the order of ``SENSOR_NAMES``, or a mapping from those names to values.
-    ``network`` runs an edited copy of ``build_network(legs, sensor_driven=True)``.
+    ``network`` runs an edited copy of ``build_network(legs, sensor_driven=True)``, or one
+    such network per row; sensor units that an edit removed are skipped.
     """
 
     sensor_names = SENSOR_NAMES
@@ -160,16 +319,18 @@ class SensorDrivenController(_NetworkController):
         legs: int = 6,
         params: ParamsLike = None,
         batch: int = 1,
-        network: Network | None = None,
+        network: Network | Sequence[Network] | None = None,
     ) -> None:
         leg_layout(legs)
         net, motors = build_network(legs, sensor_driven=True)
-        super().__init__(network or net, motors, params, batch)
+        super().__init__(net if network is None else network, motors, params, batch)
         self.legs = legs
+        cols = _input_columns(self.compiled, SENSOR_NAMES, "SensorDrivenController")
         self._u = np.zeros((self.batch, self.compiled.n_inputs))
-        self._in = np.array([self.compiled.index[n] for n in SENSOR_NAMES])
-        if self.compiled.n_inputs != len(SENSOR_NAMES):
-            raise RuntimeError("sensor-driven network has unexpected input units")
+        self._in = np.array([c for c in cols if c is not None], dtype=np.intp)
+        self._sel = np.array([k for k, c in enumerate(cols) if c is not None], dtype=np.intp)
+        # the usual case: the sensor vector is the input block itself
+        self._direct = np.array_equal(self._in, np.arange(len(SENSOR_NAMES)))
 
     def _sensor_array(self, sensors: np.ndarray | Mapping[str, float | np.ndarray]) -> np.ndarray:
         if isinstance(sensors, Mapping):
@@ -193,7 +354,8 @@ class SensorDrivenController(_NetworkController):
                     f"({self.batch}, {len(SENSOR_NAMES)}) in the order {SENSOR_NAMES}, "
                     f"got {x.shape}"
                 )
-        if not (0.0 <= x.min() and x.max() <= 1.0):  # also false for NaN
+        lo, hi = _MIN(x, axis=None), _MAX(x, axis=None)  # (the ufuncs: cheaper than x.min())
+        if not (0.0 <= lo and hi <= 1.0):  # also false for NaN
             finite = np.isfinite(x)
             if not finite.all():
                 bad = [SENSOR_NAMES[j] for j in np.unique(np.argwhere(~finite)[:, 1])]
@@ -203,11 +365,16 @@ class SensorDrivenController(_NetworkController):
         return x
 
     def step(self, sensors: np.ndarray | Mapping[str, float | np.ndarray]) -> np.ndarray:
-        """One 25 Hz update from the sensor readings; returns (batch, n_motors)."""
-        self._u[:, self._in] = self._sensor_array(sensors)
+        """One control step (1 / CONTROL_HZ) from the sensor readings; returns
+        (batch, n_motors)."""
+        x = self._sensor_array(sensors)
+        if self._direct:
+            return self._step(x)
+        self._u[:, self._in] = x[:, self._sel]
         return self._step(self._u)
 
     def preprocessing(self) -> dict[str, np.ndarray]:
-        """The current preprocessing outputs and inputs I1..I5, each of shape (batch,)."""
-        keys = ("NP1", "NP2", "NP3.L2", "NP3.R2", "NP3", "NP4.I1", "NP4.I2", "NP4.o1", "NP4.o2")
-        return {k: self.signal(k) for k in (*keys, *INPUT_NAMES)}
+        """The current preprocessing outputs and inputs I1..I5 that the network has (all of
+        :data:`PREPROCESSING_SIGNALS` unless a structure edit removed some), each (batch,)."""
+        o, ix = self.runner.o, self.compiled.index
+        return {k: o[:, ix[k]].copy() for k in PREPROCESSING_SIGNALS if k in ix}

@@ -2,7 +2,7 @@
 
 Every module of the controller (CPG, PSN, VRN, motor layer, NP1..NP4) adds named neurons,
 synapses and biases to a single :class:`Network`, as the paper draws the whole controller in
-Figs. 26-28. :meth:`Network.compile` turns the graph into index arrays and linear maps from a
+Figs. 26-28. :meth:`Network.compile` turns the graph into index arrays and affine maps from a
 parameter vector to weights, so that one step of a whole population is a few batched array
 operations (see :class:`amos_gym.neural.runner.NetworkRunner`).
 
@@ -17,6 +17,7 @@ the output of a modulator neuron.
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
 
@@ -146,7 +147,7 @@ class Network:
 
     # -- compiling ------------------------------------------------------------------------
     def compile(self, param_names: Sequence[str], outputs: Sequence[str]) -> CompiledNetwork:
-        """Compile to index arrays and linear maps ``weights = M @ p + c``.
+        """Compile to index arrays and affine maps ``weight = scale * p[param] + const``.
 
         Neurons are ordered by transfer function (inputs, linear, tanh, sigmoid), and the
         ``outputs`` are placed, in the given order, at the end of their transfer block so that
@@ -171,19 +172,68 @@ class Network:
         return CompiledNetwork(self, names, pindex, list(outputs))
 
 
-def _linear_map(refs: Iterable[Ref], pindex: dict[str, int]) -> tuple[np.ndarray, np.ndarray]:
+def topology_difference(
+    a: Network, b: Network, labels: tuple[str, str] = ("the first network", "the second network")
+) -> str | None:
+    """The first difference in topology between ``a`` and ``b`` (None: the same topology).
+
+    The topology is everything but the numbers: the neurons (names, transfer functions,
+    initial outputs), the synapse keys (pre, post) and the modulations (pre, post, modulator).
+    Weights, biases and gains (their :class:`Ref` params and consts) may differ. ``labels``
+    name the two networks in the message.
+    """
+    la, lb = labels
+    for x, y, lx, ly in ((a, b, la, lb), (b, a, lb, la)):
+        for name in x.neurons:
+            if name not in y.neurons:
+                return f"neuron {name!r} is in {lx} but not in {ly}"
+    for name, na in a.neurons.items():
+        nb = b.neurons[name]
+        if na.transfer != nb.transfer:
+            return f"neuron {name!r} is {na.transfer!r} in {la}, {nb.transfer!r} in {lb}"
+        if na.init != nb.init:
+            return f"neuron {name!r} starts at {na.init!r} in {la}, {nb.init!r} in {lb}"
+    for x, y, lx, ly in ((a, b, la, lb), (b, a, lb, la)):
+        for pre, post in x.synapses:
+            if (pre, post) not in y.synapses:
+                return f"synapse {pre!r} -> {post!r} is in {lx} but not in {ly}"
+    ma = Counter((m.pre, m.post, m.modulator) for m in a.modulations)
+    mb = Counter((m.pre, m.post, m.modulator) for m in b.modulations)
+    for key in (*ma, *mb):
+        if ma[key] != mb[key]:
+            pre, post, mod = key
+            return (
+                f"the modulation of {pre!r} -> {post!r} by {mod!r} is in {la} "
+                f"{ma[key]} times, in {lb} {mb[key]} times"
+            )
+    return None
+
+
+def _affine(refs: Iterable[Ref], pindex: dict[str, int]) -> tuple[np.ndarray, ...]:
+    """(param index, scale, const) per Ref; a constant has scale 0 (its index is unused)."""
     refs = list(refs)
-    m = np.zeros((len(refs), len(pindex)))
-    c = np.zeros(len(refs))
-    for k, r in enumerate(refs):
-        if r.param is not None:
-            m[k, pindex[r.param]] = r.scale
-        c[k] = r.const
-    return m, c
+    idx = np.array([pindex[r.param] if r.param is not None else 0 for r in refs], dtype=np.intp)
+    scale = np.array([r.scale if r.param is not None else 0.0 for r in refs])
+    const = np.array([r.const for r in refs])
+    return idx, scale, const
+
+
+def _evaluate(affine: tuple[np.ndarray, ...], p: np.ndarray) -> np.ndarray:
+    """``scale * p[param] + const`` per Ref, elementwise (the same numbers for every row)."""
+    idx, scale, const = affine
+    if p.shape[-1] == 0:  # no parameters at all: every Ref is a constant
+        return np.broadcast_to(const, (*p.shape[:-1], len(const))).copy()
+    return p[..., idx] * scale + const
 
 
 class CompiledNetwork:
-    """The arrays of a compiled :class:`Network`; weights follow linearly from parameters."""
+    """The arrays of a compiled :class:`Network`; weights follow from the parameter vector.
+
+    Synapses are listed by postsynaptic neuron (in neuron order) and, for each, by the name of
+    the presynaptic neuron; modulations likewise by (post, modulator, pre). So the order of
+    the terms of every neuron depends only on names, not on the order of the edits that built
+    the network, and :meth:`numbers` gives another network of the same topology in this order.
+    """
 
     def __init__(
         self, net: Network, names: list[str], pindex: dict[str, int], outputs: list[str]
@@ -192,6 +242,7 @@ class CompiledNetwork:
         self.index = {k: i for i, k in enumerate(names)}
         self.n = len(names)
         self.n_params = len(pindex)
+        self._pindex = dict(pindex)
         transfers = [net.neurons[k].transfer for k in names]
         bounds = {}
         for t in TRANSFERS:
@@ -206,16 +257,19 @@ class CompiledNetwork:
         self.output_index: slice | np.ndarray = (
             slice(int(out_idx[0]), int(out_idx[-1]) + 1) if contiguous else out_idx
         )
-        syns = list(net.synapses.values())
-        self.syn_pre = np.array([self.index[s.pre] for s in syns], dtype=np.intp)
-        self.syn_post = np.array([self.index[s.post] for s in syns], dtype=np.intp)
-        self.syn_map, self.syn_const = _linear_map((s.weight for s in syns), pindex)
-        self.bias_map, self.bias_const = _linear_map((net.neurons[k].bias for k in names), pindex)
-        mods = net.modulations
-        self.mod_pre = np.array([self.index[m.pre] for m in mods], dtype=np.intp)
-        self.mod_post = np.array([self.index[m.post] for m in mods], dtype=np.intp)
-        self.mod_src = np.array([self.index[m.modulator] for m in mods], dtype=np.intp)
-        self.mod_map, self.mod_const = _linear_map((m.gain for m in mods), pindex)
+        ix = self.index
+        #: synapse keys (pre, post) in compiled order
+        self.syn_keys = tuple(sorted(net.synapses, key=lambda k: (ix[k[1]], k[0])))
+        self.syn_pre = np.array([ix[pre] for pre, _ in self.syn_keys], dtype=np.intp)
+        self.syn_post = np.array([ix[post] for _, post in self.syn_keys], dtype=np.intp)
+        mods = sorted(net.modulations, key=lambda m: (ix[m.post], m.modulator, m.pre))
+        #: modulation keys (pre, post, modulator) in compiled order
+        self.mod_keys = tuple((m.pre, m.post, m.modulator) for m in mods)
+        self.mod_pre = np.array([ix[m.pre] for m in mods], dtype=np.intp)
+        self.mod_post = np.array([ix[m.post] for m in mods], dtype=np.intp)
+        self.mod_src = np.array([ix[m.modulator] for m in mods], dtype=np.intp)
+        self._net = net
+        self._affines = self._refs(net)
         init = []
         for k in names:
             nrn = net.neurons[k]
@@ -223,15 +277,48 @@ class CompiledNetwork:
         self.init_output = np.array(init)
         self.transfers = tuple(transfers)
 
+    def _refs(self, net: Network) -> tuple[tuple[np.ndarray, ...], ...]:
+        """The affine maps of ``net``'s weights, biases and gains in this compiled order."""
+        w = [net.synapses[k].weight for k in self.syn_keys]
+        b = [net.neurons[k].bias for k in self.names]
+        by_key: dict[tuple[str, str, str], list[Ref]] = {}
+        for m in net.modulations:
+            by_key.setdefault((m.pre, m.post, m.modulator), []).append(m.gain)
+        g = [by_key[k].pop(0) for k in self.mod_keys]
+        return tuple(_affine(refs, self._pindex) for refs in (w, b, g))
+
+    def numbers(
+        self, p: np.ndarray, net: Network | None = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(synapse weights, biases, modulation gains) for ``p`` of shape (P,) or (B, P).
+
+        ``net`` (default: the compiled network) may be any network of the same topology,
+        e.g. a copy with edited weights: its numbers come out in this network's order.
+        """
+        p = np.asarray(p, dtype=float)
+        if net is None or net is self._net:
+            affines = self._affines
+        else:
+            diff = topology_difference(self._net, net, ("the compiled network", "the given one"))
+            if diff is not None:
+                raise ValueError(f"the networks differ in topology: {diff}")
+            missing = net.params_used() - self._pindex.keys()
+            if missing:
+                names = sorted(missing)
+                raise KeyError(f"network uses parameters not in the parameter set: {names}")
+            affines = self._refs(net)
+        w, b, g = (_evaluate(a, p) for a in affines)
+        return w, b, g
+
     def weights(self, p: np.ndarray) -> np.ndarray:
         """Synapse weights, shape (K,) for p of shape (P,), or (B, K) for (B, P)."""
-        return p @ self.syn_map.T + self.syn_const
+        return _evaluate(self._affines[0], np.asarray(p, dtype=float))
 
     def biases(self, p: np.ndarray) -> np.ndarray:
-        return p @ self.bias_map.T + self.bias_const
+        return _evaluate(self._affines[1], np.asarray(p, dtype=float))
 
     def gains(self, p: np.ndarray) -> np.ndarray:
-        return p @ self.mod_map.T + self.mod_const
+        return _evaluate(self._affines[2], np.asarray(p, dtype=float))
 
     def dense_weights(self, p: np.ndarray) -> np.ndarray:
         """Dense weight matrix ``W[..., post, pre]`` over all neurons."""

@@ -11,8 +11,8 @@ Only these neurons change with the leg count; the CPG, PSN and VRNs stay the sam
 
 from __future__ import annotations
 
+from amos_gym.contract import leg_layout
 from amos_gym.neural.graph import Network, Ref
-from amos_gym.neural.legs import leg_layout
 from amos_gym.neural.vrn import vrn_unit
 
 

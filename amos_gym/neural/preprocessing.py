@@ -14,10 +14,10 @@
 
 from __future__ import annotations
 
+from amos_gym.contract import SENSOR_NAMES
 from amos_gym.neural.graph import Network
 
-#: the sensor vector of the sensor-driven controller, every reading in [0, 1]
-SENSOR_NAMES = ("UD", "IR_RP", "IR_R2", "IR_L2", "IR_FR", "IR_FL", "IR_R1", "IR_L1")
+__all__ = ["ROUTING", "SENSOR_NAMES", "add_preprocessing", "route_preprocessing"]
 
 
 def add_hysteresis(net: Network, name: str, source: str, prefix: str, module: str) -> None:

@@ -1,11 +1,11 @@
 """Robot descriptions of AMOS-WD06 and AMOS-WD08: legs, joints, motors, sensors, mappings.
 
-Pure Python and NumPy; the MuJoCo models are ``assets/amos_wd06.xml`` and
-``assets/amos_wd08.xml`` (see ``assets/README.md``).
+Pure Python and NumPy; the leg layout and the IR names are in :mod:`amos_gym.contract`, the
+MuJoCo models are ``assets/amos_wd06.xml`` and ``assets/amos_wd08.xml`` (see
+``assets/README.md``).
 """
 
 from amos_gym.robots.spec import (
-    IR_NAMES,
     JOINT_KINDS,
     ROBOTS,
     WD06,
@@ -20,7 +20,6 @@ from amos_gym.robots.spec import (
 )
 
 __all__ = [
-    "IR_NAMES",
     "JOINT_KINDS",
     "ROBOTS",
     "WD06",

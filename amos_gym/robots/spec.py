@@ -17,16 +17,13 @@ from pathlib import Path
 
 import numpy as np
 
-from amos_gym.neural.legs import LEG_COUNTS, Leg, leg_layout
+from amos_gym.contract import IR_NAMES, LEG_COUNTS, Leg, leg_layout
 
 JOINT_KINDS = ("TC", "CTr", "FTi")
 """Joints of one leg, proximal to distal: thoraco-coxal, coxa-trochanteral, femur-tibia."""
 
 MOTOR_PREFIX = {"TC": "T", "CTr": "C", "FTi": "F"}
 """Motor-neuron letter of each joint kind (paper: TR1, CR1, FR1, ...)."""
-
-IR_NAMES = ("FR", "FL", "R1", "L1", "R2", "L2", "RP")
-"""The seven IR sensors, in MJCF order (sensor ``IR_<name>``, site ``IR_<name>``)."""
 
 # GP2D120-like IR model (Sharp, 4-30 cm). The output voltage of this triangulating sensor is
 # close to inverse distance; the usual linearisation for a 10-bit ADC at 5 V is
@@ -43,7 +40,7 @@ def _deg(x: float) -> float:
 
 @dataclass(frozen=True)
 class LegSpec(Leg):
-    """One leg of a robot: the controller's :class:`~amos_gym.neural.legs.Leg` (name ``"R1"``,
+    """One leg of a robot: the contract's :class:`~amos_gym.contract.Leg` (name ``"R1"``,
     side, index from the front, tripod/tetrapod ``group`` and the FTi ``mirror``) with the
     names of its MuJoCo joints and motor neurons."""
 
@@ -63,7 +60,7 @@ def reflex_posture(legs) -> np.ndarray:
 
 
 def make_leg(name: str) -> LegSpec:
-    """The leg ``name`` (``R1`` .. ``R4``, ``L1`` .. ``L4``) from the controller's layout."""
+    """The leg ``name`` (``R1`` .. ``R4``, ``L1`` .. ``L4``) from the contract's layout."""
     for leg in leg_layout(max(LEG_COUNTS)):
         if leg.name == name:
             return LegSpec(**vars(leg))
