@@ -15,7 +15,6 @@ from gymnasium.utils.env_checker import check_env as gym_check_env
 import amos_gym  # noqa: F401  (registers the ids)
 from amos_gym.envs import env_ids
 from amos_gym.envs.arena import POOL, make_arena
-from amos_gym.envs.reflex import reflex_posture
 from amos_gym.envs.walk import COMMANDS
 
 IDS = env_ids()
@@ -270,7 +269,7 @@ def test_reflex_ud_goes_to_one_and_back() -> None:
     env = gym.make("AmosWD06Reflex-v0", flip_time_range=(1.0, 1.0), hold_time_range=(3.0, 3.0))
     u = env.unwrapped
     env.reset(seed=0)
-    posture = reflex_posture(u.robot.name)
+    posture = u.robot.reflex_activation
     ud, flipped = [], []
     for _ in range(int(7.0 / u.dt)):
         obs, _, _, _, info = env.step(posture)

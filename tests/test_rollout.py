@@ -193,3 +193,29 @@ def test_ir_models_share_the_noise_path() -> None:
         ir = rows.sensing.ir(rows.sensing.read(sd, rngs))
         assert ir.min() == 0.0 and 0.0 < ir.max() <= 1.0, model
     rows.close()
+
+
+def test_network_candidates_equal_their_single_env_runs() -> None:
+    """Structure evolution: a population of edited networks of one topology is evaluated in one
+    batch, and each equals its own single-env run with ``SensorDrivenPolicy(network=...)``."""
+    from amos_gym.neural import build_network
+
+    base, _ = build_network(6, sensor_driven=True)
+    nets = []
+    for w in (0.0, 0.6, -0.6):
+        net = base.copy()
+        net.connect("H1", "NP4.o1", w, "np4")  # a new synapse, different weights
+        nets.append(net)
+    task = Task("AmosWD06Obstacles-v0", seconds=3.0, env_kwargs={"sensor_noise": 0.05})
+    ev = evaluate(task, nets, seeds=[4])
+    assert len(np.unique(ev.metrics["x_position"])) == 3  # the edits change the behaviour
+    for i, net in enumerate(nets):
+        env = task.make_env()
+        tr = run_episode(env, SensorDrivenPolicy.from_env(env, network=net), 4, steps=task.steps)
+        env.close()
+        for name, value in M.compute(tr).items():
+            assert abs(ev.metrics[name][i, 0] - value) <= 1e-9, (name, i)
+    other = base.copy()
+    other.remove_neuron("NP3.h2")
+    with pytest.raises(ValueError, match=r"NP3\.h2"):
+        evaluate(task, [nets[0], other], seeds=[4])

@@ -17,10 +17,12 @@ from pathlib import Path
 import numpy as np
 
 from amos_gym.contract import SENSOR_NAMES
-from amos_gym.neural import LocomotionController, ParameterSet, SensorDrivenController
+from amos_gym.neural import LocomotionController, Network, ParameterSet, SensorDrivenController
 from amos_gym.robots import RobotSpec, get_robot
 
 ParamsArg = ParameterSet | str | Path | Mapping[str, float] | None
+#: What a policy runs: one network for every row, or one per row (a population).
+NetworkArg = Network | Sequence[Network] | None
 
 
 def load_params(params: ParamsArg) -> ParameterSet:
@@ -50,12 +52,41 @@ def default_observation_structure(robot: RobotSpec) -> dict[str, slice]:
 
 
 class _Policy:
+    """Common part of the policies.
+
+    ``params``: one parameter set for every env (None: the paper's, a ParameterSet, a JSON
+    path or a dict), or an array (n_envs, P) of full parameter rows, one per env (a population;
+    the policy then serves exactly n_envs envs). ``network``: an edited network (structure
+    evolution) for every env, or one per env of one topology.
+    """
+
     controller: LocomotionController | SensorDrivenController
 
-    def __init__(self, robot: str, params: ParamsArg) -> None:
+    def __init__(self, robot: str, params: ParamsArg | np.ndarray, network: NetworkArg) -> None:
         self.robot = get_robot(robot)
-        self.params = load_params(params)
-        self.controller = self._make(1)
+        if isinstance(params, np.ndarray):
+            if params.ndim != 2:
+                raise ValueError(f"parameter rows must have shape (n_envs, P), got {params.shape}")
+            self.params, self._rows = ParameterSet(), np.asarray(params, dtype=float)
+        else:
+            self.params, self._rows = load_params(params), None
+        nets = None if network is None or isinstance(network, Network) else list(network)
+        self._fixed = self._rows.shape[0] if self._rows is not None else None
+        if nets is not None:
+            if self._fixed is not None and len(nets) != self._fixed:
+                raise ValueError(f"got {len(nets)} networks for {self._fixed} parameter rows")
+            self._fixed = len(nets)
+        self.network = nets if nets is not None else network
+        self.controller = self._make(self._fixed or 1)
+
+    def _controller_args(self, batch: int) -> dict:
+        """Keyword arguments of the controller for ``batch`` rows."""
+        if self._fixed is not None and batch != self._fixed:
+            raise ValueError(
+                f"this policy holds one controller per env for {self._fixed} envs; got {batch}"
+            )
+        params = self._rows if self._rows is not None else self.params
+        return {"params": params, "batch": batch, "network": self.network}
 
     def _make(self, batch: int) -> LocomotionController | SensorDrivenController:
         raise NotImplementedError
@@ -110,18 +141,19 @@ class LocomotionPolicy(_Policy):
         robot: str = "wd06",
         pattern: str | None = "forward",
         inputs: Sequence[float] | np.ndarray | None = None,
-        params: ParamsArg = None,
+        params: ParamsArg | np.ndarray = None,
         modulation: float = 0.0,
+        network: NetworkArg = None,
     ) -> None:
         if (pattern is None) == (inputs is None):
             raise ValueError("give exactly one of pattern= or inputs=")
         self.pattern = pattern
         self.inputs = None if inputs is None else np.asarray(inputs, dtype=float)
         self.modulation = float(modulation)
-        super().__init__(robot, params)
+        super().__init__(robot, params, network)
 
     def _make(self, batch: int) -> LocomotionController:
-        c = LocomotionController(self.robot.n_legs, params=self.params, batch=batch, pattern=None)
+        c = LocomotionController(self.robot.n_legs, pattern=None, **self._controller_args(batch))
         if self.pattern is not None:
             c.set_pattern(self.pattern)
         else:
@@ -149,8 +181,9 @@ class SensorDrivenPolicy(_Policy):
     def __init__(
         self,
         robot: str = "wd06",
-        params: ParamsArg = None,
+        params: ParamsArg | np.ndarray = None,
         observation_structure: Mapping[str, slice] | None = None,
+        network: NetworkArg = None,
     ) -> None:
         spec = get_robot(robot)
         structure = dict(observation_structure or default_observation_structure(spec))
@@ -162,15 +195,22 @@ class SensorDrivenPolicy(_Policy):
         idx["UD"] = structure["ud"].start
         self._sensor_idx = np.array([idx[n] for n in SENSOR_NAMES])
         self.observation_structure = structure
-        super().__init__(robot, params)
+        super().__init__(robot, params, network)
 
     @classmethod
-    def from_env(cls, env, params: ParamsArg = None) -> SensorDrivenPolicy:
+    def from_env(
+        cls, env, params: ParamsArg | np.ndarray = None, network: NetworkArg = None
+    ) -> SensorDrivenPolicy:
+        """The policy for ``env`` (a single env or a vector env): its robot and observation
+        layout."""
         u = env.unwrapped
-        return cls(u.robot.name, params=params, observation_structure=u.observation_structure)
+        robot = u.robot.name if hasattr(u, "robot") else u.rows.robot.name
+        return cls(
+            robot, params=params, observation_structure=u.observation_structure, network=network
+        )
 
     def _make(self, batch: int) -> SensorDrivenController:
-        return SensorDrivenController(self.robot.n_legs, params=self.params, batch=batch)
+        return SensorDrivenController(self.robot.n_legs, **self._controller_args(batch))
 
     def sensors(self, obs2: np.ndarray) -> np.ndarray:
         """The sensor vector (batch, 8) in the order of ``SENSOR_NAMES``."""

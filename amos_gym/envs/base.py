@@ -20,7 +20,7 @@ from gymnasium.envs.mujoco import MujocoEnv
 from gymnasium.spaces import Box
 
 from amos_gym.envs.core import Info, Rows, Scenario
-from amos_gym.envs.scene import TRACK_CAMERA, build_model
+from amos_gym.envs.scene import TRACK_CAMERA, build_model, quat_yaw
 
 _ROW = np.zeros(1, dtype=np.intp)
 
@@ -174,11 +174,9 @@ class AmosEnv(MujocoEnv, utils.EzPickle):
 
     def robot_pose(self) -> tuple[float, float, float]:
         """(x, y, yaw) of the trunk (m, m, rad) from the free joint."""
-        from amos_gym.envs.scene import quat_yaw
-
         a = self.rows.index.qadr
-        q = self.data.qpos[a : a + 7].tolist()
-        return q[0], q[1], quat_yaw(*q[3:7])
+        q = self.data.qpos[a : a + 7]
+        return float(q[0]), float(q[1]), float(quat_yaw(q[3:7]))
 
     def reading(self, group: str) -> np.ndarray:
         """The last reading of any observation group (``sensing.BASE_GROUPS`` or a task group),

@@ -206,7 +206,7 @@ class Rows:
         self.physics.capture(idx)
         root = self.physics.root[idx]
         self.xy[idx] = root[:, :2]
-        self.yaw[idx] = [quat_yaw(*q) for q in root[:, 3:7].tolist()]
+        self.yaw[idx] = quat_yaw(root[:, 3:7])
         self.steps[idx] = 0
         sd = self.physics.sensordata[idx]
         self.ud_true[idx] = self.sensing.ud_true(sd)
@@ -242,8 +242,7 @@ class Rows:
         root = ph.root[idx]
         diverged = ph.unstable[idx] | ~(ph.qvel2[idx] <= self._max_qvel2)
         x, y, z = root[:, 0], root[:, 1], root[:, 2]
-        qw, qx, qy, qz = root[:, 3], root[:, 4], root[:, 5], root[:, 6]
-        yaw = np.arctan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
+        yaw = quat_yaw(root[:, 3:7])
         dt = self.dt
         dx, dy = x - x0, y - y0
         dyaw = (yaw - yaw0 + math.pi) % (2.0 * math.pi) - math.pi

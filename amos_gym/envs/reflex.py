@@ -10,13 +10,6 @@ import numpy as np
 
 from amos_gym.envs.base import AmosEnv
 from amos_gym.envs.core import Info, Rows, Scenario
-from amos_gym.robots import get_robot
-
-
-def reflex_posture(robot: str) -> np.ndarray:
-    """Activations of the protective posture (paper note 7), in motor order; see
-    :attr:`amos_gym.robots.RobotSpec.reflex_activation`."""
-    return get_robot(robot).reflex_activation
 
 
 class ReflexScenario(Scenario):
@@ -155,7 +148,7 @@ class AmosReflexEnv(AmosEnv):
 
     - ``reward_posture = posture_weight * UD * (1 - mean((q - P)^2) / 4)``: closeness of the
       normalised joint angles q (``joint_angles`` group, in [-1, 1]) to the posture P of
-      :func:`reflex_posture` (front TC +1, other TC -1, CTr +1, FTi +1);
+      ``robot.reflex_activation`` (paper note 7: front TC +1, other TC -1, CTr +1, FTi +1);
     - ``reward_forward = forward_weight * (1 - UD) * v_forward``: walking forward while upright;
     - ``ctrl_cost`` as in ``AmosWalkEnv``; ``contact_cost_weight`` defaults to 0 here (the
       trunk lies on the floor while upside down).
@@ -182,5 +175,5 @@ class AmosReflexEnv(AmosEnv):
 
     @property
     def posture(self) -> np.ndarray:
-        """The note-7 posture in motor activations (``reflex_posture``)."""
+        """The note-7 posture in motor activations (``RobotSpec.reflex_activation``)."""
         return self.scenario.posture

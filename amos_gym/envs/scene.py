@@ -27,9 +27,10 @@ TRACK_CAMERA = "track"
 _GEOM_OTHER, _GEOM_FOOT, _GEOM_BODY, _GEOM_OBSTACLE = 0, 1, 2, 3
 
 
-def quat_yaw(w: float, x: float, y: float, z: float) -> float:
-    """Heading (rad) of a w, x, y, z quaternion: the yaw of its x-axis."""
-    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+def quat_yaw(q: np.ndarray) -> np.ndarray:
+    """Heading (rad) of w, x, y, z quaternions (..., 4): the yaw of their x-axis, (...)."""
+    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    return np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
 def resolve_xml(xml_file: str | Path) -> Path:

@@ -136,22 +136,14 @@ def _population(
 
 
 def make_policy(task: Task, rows: Rows, values: np.ndarray, networks: list[Network] | None):
-    """The paper's controller as a batched policy over ``len(values)`` rows."""
+    """The paper's controller as a policy over ``len(values)`` rows, one parameter row (and
+    network) per row."""
     from amos_gym.control import LocomotionPolicy, SensorDrivenPolicy
-    from amos_gym.neural import LocomotionController, SensorDrivenController
 
-    legs, n = rows.robot.n_legs, len(values)
+    name = rows.robot.name
     if task.controller == SENSOR:
-        policy: Any = SensorDrivenPolicy(
-            rows.robot.name, observation_structure=rows.observation_structure
-        )
-        policy.controller = SensorDrivenController(legs, values, n, network=networks)
-    else:
-        policy = LocomotionPolicy(rows.robot.name, pattern=task.controller)
-        policy.controller = LocomotionController(
-            legs, values, n, pattern=task.controller, network=networks
-        )
-    return policy
+        return SensorDrivenPolicy(name, values, rows.observation_structure, network=networks)
+    return LocomotionPolicy(name, pattern=task.controller, params=values, network=networks)
 
 
 def evaluate(
