@@ -18,6 +18,7 @@ import numpy as np
 
 from amos_gym.contract import SENSOR_NAMES
 from amos_gym.neural import LocomotionController, Network, ParameterSet, SensorDrivenController
+from amos_gym.neural.best import is_best_file, load_best
 from amos_gym.robots import RobotSpec, get_robot
 
 ParamsArg = ParameterSet | str | Path | Mapping[str, float] | None
@@ -26,13 +27,16 @@ NetworkArg = Network | Sequence[Network] | None
 
 
 def load_params(params: ParamsArg) -> ParameterSet:
-    """A ParameterSet from None (the defaults), a ParameterSet, a JSON path or a dict."""
+    """A ParameterSet from None (the defaults), a ParameterSet, a dict, or a JSON path: a
+    params-v1 file or an evolution run's ``best.json`` (its values)."""
     if params is None:
         return ParameterSet()
     if isinstance(params, ParameterSet):
         return params
     if isinstance(params, Mapping):
         return ParameterSet(params)
+    if is_best_file(params):
+        return load_best(params).params
     return ParameterSet.from_json(Path(params))
 
 
@@ -78,6 +82,13 @@ class _Policy:
             self._fixed = len(nets)
         self.network = nets if nets is not None else network
         self.controller = self._make(self._fixed or 1)
+
+    @classmethod
+    def from_best(cls, path: str | Path, **kwargs):
+        """The policy of an evolution run's ``best.json``: its parameters and, when the
+        structure evolved, its network (other arguments as for the constructor)."""
+        best = load_best(path)
+        return cls(best.robot, params=best.params, network=best.network, **kwargs)
 
     def _controller_args(self, batch: int) -> dict:
         """Keyword arguments of the controller for ``batch`` rows."""

@@ -136,6 +136,43 @@ class Network:
         other.modulations = list(self.modulations)
         return other
 
+    def to_dict(self) -> dict:
+        """The graph as plain JSON-ready data (``from_dict`` inverts it exactly)."""
+
+        def ref(r: Ref) -> dict:
+            return {"param": r.param, "scale": r.scale, "const": r.const}
+
+        return {
+            "neurons": [
+                {"name": n.name, "transfer": n.transfer, "bias": ref(n.bias), "module": n.module,
+                 "init": n.init}
+                for n in self.neurons.values()
+            ],
+            "synapses": [
+                {"pre": s.pre, "post": s.post, "weight": ref(s.weight), "module": s.module}
+                for s in self.synapses.values()
+            ],
+            "modulations": [
+                {"pre": m.pre, "post": m.post, "modulator": m.modulator, "gain": ref(m.gain)}
+                for m in self.modulations
+            ],
+        }  # fmt: skip
+
+    @classmethod
+    def from_dict(cls, data: dict) -> Network:
+        """The graph of :meth:`to_dict` data; ValueError names a malformed entry."""
+        try:
+            net = cls()
+            for n in data["neurons"]:
+                net.add_neuron(n["name"], n["transfer"], Ref(**n["bias"]), n["module"], n["init"])
+            for s in data["synapses"]:
+                net.connect(s["pre"], s["post"], Ref(**s["weight"]), s["module"])
+            for m in data["modulations"]:
+                net.modulate(m["pre"], m["post"], m["modulator"], Ref(**m["gain"]))
+        except (KeyError, TypeError) as e:
+            raise ValueError(f"malformed network data: {e!r}") from None
+        return net
+
     def module_names(self, module: str) -> list[str]:
         return [n.name for n in self.neurons.values() if n.module == module]
 

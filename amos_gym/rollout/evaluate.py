@@ -15,6 +15,7 @@ from __future__ import annotations
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -26,6 +27,7 @@ from gymnasium.utils import seeding
 from amos_gym.envs.core import Rows, Scenario
 from amos_gym.envs.physics import default_threads
 from amos_gym.neural import Network, ParameterSet
+from amos_gym.neural.best import Best, load_best
 from amos_gym.neural.patterns import PATTERNS
 from amos_gym.rollout import metrics as M
 from amos_gym.rollout.trace import STEP_INFO, Trace
@@ -111,7 +113,7 @@ class Evaluation:
     traces: list[list[Trace]] | None = None  # [candidate][seed] when asked for
 
 
-Population = np.ndarray | Sequence[ParameterSet] | Sequence[Network]
+Population = np.ndarray | Sequence[ParameterSet] | Sequence[Network] | Sequence[Best | str | Path]
 
 
 def _population(
@@ -122,9 +124,15 @@ def _population(
         if groups is None:
             raise ValueError("a (B, k) population array needs groups= (the parameter groups)")
         return base.stack(population, groups), None
-    items = list(population)
+    items = [load_best(p) if isinstance(p, str | Path) else p for p in population]
     if not items:
         raise ValueError("the population is empty")
+    if all(isinstance(p, Best) for p in items):
+        nets = [p.network for p in items]
+        if any(n is None for n in nets) and not all(n is None for n in nets):
+            raise ValueError("mixing best files with and without an evolved network")
+        values = np.stack([p.params.values for p in items])
+        return values, None if nets[0] is None else nets
     if all(isinstance(p, ParameterSet) for p in items):
         return np.stack([p.values for p in items]), None
     if all(isinstance(p, Network) for p in items):
@@ -157,8 +165,9 @@ def evaluate(
     """Evaluate every candidate of ``population`` on every seed of ``seeds``.
 
     ``population``: a (B, k) array over the parameter ``groups`` (the rest from ``task.params``),
-    a sequence of ``ParameterSet``, or a sequence of ``Network`` of one topology (structure
-    evolution). ``threads``: physics threads (None: every CPU of this process).
+    a sequence of ``ParameterSet``, a sequence of ``Network`` of one topology (structure
+    evolution), or evolved controllers (``best.json`` paths or ``Best``). ``threads``: physics
+    threads (None: every CPU of this process).
     """
     t0 = time.perf_counter()
     seeds = tuple(int(s) for s in seeds)
