@@ -124,6 +124,18 @@ class Scenario:
         return {}
 
 
+_MODELS: dict[tuple, mujoco.MjModel] = {}
+
+
+def _shared_model(sc: Scenario, width: int, height: int) -> mujoco.MjModel:
+    """The compiled scene of a scenario, compiled once per process: a task's bodies depend on its
+    class only, and stepping never writes to the model."""
+    key = (type(sc), str(sc.xml_path), sc.robot.name, width, height)
+    if key not in _MODELS:
+        _MODELS[key] = build_model(sc.xml_path, sc.edit_spec, width, height)
+    return _MODELS[key]
+
+
 class Rows:
     """R episodes of one scenario on one compiled model (see the module docstring)."""
 
@@ -143,7 +155,7 @@ class Rows:
         self.n = int(n)
         self.robot = sc.robot
         if model is None:
-            model = build_model(sc.xml_path, sc.edit_spec, width, height)
+            model = _shared_model(sc, width, height)
         self.model = model
         self.datas = datas if datas is not None else [mujoco.MjData(model) for _ in range(self.n)]
         self.index = SceneIndex.build(model, sc.robot, sc.drive_tail, sc.obstacle_geoms(model))
