@@ -90,6 +90,10 @@ def _names(v: Any) -> str | None:
     return f"must be a name or a non-empty list of names, got {v!r}"
 
 
+def _names_or_empty(v: Any) -> str | None:
+    return None if v == [] else _names(v)
+
+
 def _seeds(v: Any) -> str | None:
     if isinstance(v, Sequence) and v and all(isinstance(x, int) and x >= 0 for x in v):
         return None
@@ -122,7 +126,8 @@ SCHEMA: dict[str, Any] = {
     "search": {
         "params": Field(["cpg"], _names),
         "start": Field("paper", _str),
-        "frozen": Field(["inputs", "sensors", "cpg", "psn", "vrn", "motor"], _names),
+        "frozen": Field(["inputs", "sensors", "cpg", "psn", "vrn", "motor", "np1", "np2"], _names),
+        "empty": Field([], _names_or_empty),
     },
     "strategy": {
         "name": Field("cmaes", _one_of("cmaes", "random", "ens3")),
@@ -130,14 +135,21 @@ SCHEMA: dict[str, Any] = {
         "sigma0": Field(0.2, _positive),
         "restarts": Field(None, _one_of(None, "ipop", "bipop")),
         "max_restarts": Field(4, _int(0)),
-        "neuron_cost": Field(0.0, _number),
-        "synapse_cost": Field(0.0, _number),
-        "p_add_neuron": Field(0.05, _prob),
-        "p_remove_neuron": Field(0.03, _prob),
-        "p_add_synapse": Field(0.1, _prob),
-        "p_remove_synapse": Field(0.05, _prob),
-        "p_perturb": Field(0.3, _prob),
-        "perturb_std": Field(0.3, _positive),
+        # ENS3 (strategy.name: ens3; popsize is its population N)
+        "selection_pressure": Field(1.5, _number),
+        "elite": Field(1, _int(0)),
+        "reevaluate_elite": Field(False, _one_of(False, True)),
+        "neuron_cost": Field(0.01, _number),
+        "synapse_cost": Field(0.001, _number),
+        "p_insert_neuron": Field(0.05, _prob),
+        "p_delete_neuron": Field(0.05, _prob),
+        "p_insert_synapse": Field(0.2, _prob),
+        "p_delete_synapse": Field(0.1, _prob),
+        "p_weight": Field(0.2, _prob),
+        "p_bias": Field(0.2, _prob),
+        "sigma": Field(0.3, _positive),
+        "max_hidden": Field(20, _int(0)),
+        "w_max": Field(10.0, _positive),
     },
     "evaluation": {
         "seeds": Field([0, 1], _seeds),

@@ -97,7 +97,9 @@ def _robot(task: Task) -> str:
     return str(gym.spec(task.env_id).kwargs["robot"])
 
 
-def make_strategy(cfg: dict[str, Any], space: SearchSpace | None, robot: str) -> Strategy:
+def make_strategy(
+    cfg: dict[str, Any], space: SearchSpace | None, robot: str, base: ParameterSet | None = None
+) -> Strategy:
     s = cfg["strategy"]
     seed = int(cfg["seed"])
     if s["name"] == "cmaes":
@@ -110,21 +112,36 @@ def make_strategy(cfg: dict[str, Any], space: SearchSpace | None, robot: str) ->
     from evolve.ens3 import ENS3, ENS3Config
 
     net, _ = build_network(get_robot(robot).n_legs, sensor_driven=True)
+    empty = cfg["search"]["empty"]
+    net = empty_modules(net, [empty] if isinstance(empty, str) else empty)
+    keys = ("selection_pressure", "elite", "reevaluate_elite", "neuron_cost", "synapse_cost",
+            "p_insert_neuron", "p_delete_neuron", "p_insert_synapse", "p_delete_synapse",
+            "p_weight", "p_bias", "sigma", "max_hidden", "w_max")  # fmt: skip
+    ens_cfg = ENS3Config(population=s["popsize"], **{k: s[k] for k in keys})
     frozen = cfg["search"]["frozen"]
-    ens_cfg = ENS3Config(
-        popsize=s["popsize"],
-        neuron_cost=s["neuron_cost"],
-        synapse_cost=s["synapse_cost"],
-        p_add_neuron=s["p_add_neuron"],
-        p_remove_neuron=s["p_remove_neuron"],
-        p_add_synapse=s["p_add_synapse"],
-        p_remove_synapse=s["p_remove_synapse"],
-        p_perturb=s["p_perturb"],
-        perturb_std=s["perturb_std"],
-    )
     return ENS3(
-        net, ens_cfg, frozen=set([frozen] if isinstance(frozen, str) else frozen), seed=seed
+        net,
+        ens_cfg,
+        frozen=[frozen] if isinstance(frozen, str) else frozen,
+        seed=seed,
+        params=ParameterSet().to_dict() if base is None else base.to_dict(),
     )
+
+
+def empty_modules(net: Network, modules: list[str]) -> Network:
+    """A copy of ``net`` whose ``modules`` keep only their outputs: the neurons that feed a
+    neuron of another module (e.g. NP4.o1 -> I5), with bias 0 and no incoming synapses; every
+    other neuron of those modules goes. ENS3 then grows the modules from nothing."""
+    out = net.copy()
+    inside = {n.name for n in out.neurons.values() if n.module in modules}
+    keep = {s.pre for s in out.synapses.values() if s.pre in inside and s.post not in inside}
+    for name in sorted(inside - keep):
+        out.remove_neuron(name)
+    for key in [k for k in out.synapses if k[1] in keep]:
+        out.remove_synapse(*key)
+    for name in keep:
+        out.set_transfer(name, out.neurons[name].transfer, bias=0.0)
+    return out
 
 
 class Run:
@@ -142,7 +159,7 @@ class Run:
         self.backend = backend or make_backend(b["name"], b["workers"], b["retries"], b["address"])
         ev = cfg["evaluation"]
         self.fitness = Fitness(self.task, self.backend, ev["chunk_size"], ev["threads"])
-        self.strategy = make_strategy(cfg, self.space, self.robot)
+        self.strategy = make_strategy(cfg, self.space, self.robot, self.base)
         self.rows: list[dict[str, Any]] = []
         self.evaluations = 0
         self.env_steps = 0
@@ -237,11 +254,10 @@ class Run:
                 "heldout": float(held.fitness[0]),
                 "generation": self.strategy.generation,
             }
-        spread = self.strategy.spread
-        if self.structure:
-            from evolve.ens3 import network_size
-
-            spread = float(sum(network_size(self.best["candidate"], self.strategy.evolvable)))
+        if self.structure:  # the best network's size: hidden neurons + evolvable synapses
+            spread = float(sum(self.strategy.size(self.best["candidate"])))
+        else:
+            spread = self.strategy.spread
         self.wall += time.perf_counter() - t0
         row = {
             "generation": self.strategy.generation,

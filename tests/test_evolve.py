@@ -168,3 +168,45 @@ def test_cli_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert evolve_main([str(REPO / "configs" / "smoke.yaml"), "--set", "strategy.sigma0=-1"]) == 2
     assert "strategy.sigma0: must be > 0" in capsys.readouterr().err
     assert evolve_main(["--resume", str(tmp_path)]) == 2
+
+
+def test_ens3_run_grows_the_preprocessing_from_empty(tmp_path: Path) -> None:
+    """ENS3 through the run loop: NP3 and NP4 start empty, everything else stays frozen, and
+    the evolved network round-trips through best.json into the policy and evaluate."""
+    from amos_gym.control import SensorDrivenPolicy
+    from amos_gym.neural import build_network
+
+    cfg = resolve(
+        {
+            "name": "ens3",
+            "generations": 3,
+            "task": {
+                "env_id": "AmosWD06Obstacles-v0",
+                "seconds": 1.5,
+                "controller": "sensor",
+                "objective": {"path_length": 1.0, "collision_events": -0.1},
+                "env_kwargs": {"sensor_noise": 0.05},
+            },
+            "search": {"empty": ["np3", "np4"]},
+            "strategy": {"name": "ens3", "popsize": 6, "p_insert_neuron": 0.5},
+            "evaluation": {"seeds": [0], "heldout_seeds": [7], "chunk_size": 3},
+        }
+    )
+    best = Run.create(cfg, tmp_path / "e", Backend()).run(progress=False)
+    assert best.network is not None
+    paper, _ = build_network(6, sensor_driven=True)
+    for name, n in paper.neurons.items():
+        if n.module in ("cpg", "psn", "vrn", "motor", "np1", "np2"):
+            assert best.network.neurons[name] == n
+            incoming = {k: s for k, s in paper.synapses.items() if k[1] == name}
+            assert {k: s for k, s in best.network.synapses.items() if k[1] == name} == incoming
+    assert "NP3.h1" not in best.network.neurons  # the module started empty
+    task = make_task(cfg, best.params)
+    ev = evaluate(task, [tmp_path / "e" / "best.json"], seeds=[0])
+    assert ev.fitness[0] == best.meta["fitness"]
+    env = task.make_env()
+    policy = SensorDrivenPolicy.from_best(
+        tmp_path / "e" / "best.json", observation_structure=env.unwrapped.observation_structure
+    )
+    tr = run_episode(env, policy, 0, steps=task.steps)
+    assert M.path_length(tr) == ev.metrics["path_length"][0, 0]

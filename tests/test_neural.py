@@ -632,3 +632,15 @@ def test_policy_reset_accepts_a_seed():
         np.testing.assert_array_equal(pol.controller.runner.o, ref.runner.o)
         pol.reset()
         np.testing.assert_array_equal(pol.controller.runner.o, pol.controller.runner.rest_state)
+
+
+def test_network_without_synapses_steps() -> None:
+    """An empty module (structure evolution starts from one) compiles and steps."""
+    from amos_gym.neural.graph import Network
+
+    net = Network()
+    net.add_neuron("a", "input")
+    net.add_neuron("b", "sigmoid", 0.5)
+    r = NetworkRunner(net.compile([], ["b"]), np.zeros(0), 2)
+    out = r.step(np.ones((2, 1)))
+    np.testing.assert_allclose(out[:, 1], 1.0 / (1.0 + np.exp(-0.5)))

@@ -148,7 +148,10 @@ class NetworkRunner:
             posts_all += posts
         ids_a = np.array(ids, dtype=np.intp)
         real = ids_a >= 0
-        self._pre = np.where(real, net.syn_pre[np.maximum(ids_a, 0)], 0)
+        syn_pre = net.syn_pre
+        if not len(syn_pre):  # no synapses at all: one zero-weight dummy serves every slot
+            syn_pre, w = np.zeros(1, dtype=np.intp), np.zeros((1, w.shape[1]))
+        self._pre = np.where(real, syn_pre[np.maximum(ids_a, 0)], 0)
         scale = half[np.array(posts_all, dtype=np.intp) + nin][:, None]
         self._w = np.where(real[:, None], w[np.maximum(ids_a, 0)], 0.0) * scale
         self._b = b[nin:][rank] * half[nin:][rank][:, None]
