@@ -161,9 +161,12 @@ def evaluate(
     threads: int | None = None,
     groups: Sequence[str] | str | None = None,
     keep_traces: bool = False,
+    options: Sequence[Mapping[str, Any] | None] | None = None,
 ) -> Evaluation:
     """Evaluate every candidate of ``population`` on every seed of ``seeds``.
 
+    ``options``: reset options, one per seed (e.g. ``{"arena_seed": k}`` for the obstacle
+    task), as ``env.reset(seed=seed, options=...)`` takes them.
     ``population``: a (B, k) array over the parameter ``groups`` (the rest from ``task.params``),
     a sequence of ``ParameterSet``, a sequence of ``Network`` of one topology (structure
     evolution), or evolved controllers (``best.json`` paths or ``Best``). ``threads``: physics
@@ -176,6 +179,8 @@ def evaluate(
     base = task.params if task.params is not None else ParameterSet()
     values, nets = _population(population, groups, base)
     b, s = len(values), len(seeds)
+    if options is not None and len(options) != s:
+        raise ValueError(f"got {len(options)} reset options for {s} seeds")
     rows = Rows(task.scenario(), b * s, threads=threads or default_threads())
     try:
         traces = _run(
@@ -184,6 +189,7 @@ def evaluate(
             np.repeat(values, s, axis=0),
             None if nets is None else [n for n in nets for _ in seeds],
             seeds * b,
+            None if options is None else list(options) * b,
         )
     finally:
         rows.close()
@@ -214,12 +220,13 @@ def _run(
     values: np.ndarray,
     networks: list[Network] | None,
     seeds: Sequence[int],
+    options: Sequence[Mapping[str, Any] | None] | None = None,
 ) -> list[Trace]:
     """Every row from its reset to its end; one Trace per row."""
     n, steps = rows.n, steps_of(task.seconds, rows.dt)
     policy = make_policy(task, rows, values, networks)
     all_rows = np.arange(n)
-    obs, info = rows.reset(all_rows, [seeding.np_random(sd)[0] for sd in seeds])
+    obs, info = rows.reset(all_rows, [seeding.np_random(sd)[0] for sd in seeds], options)
     policy.reset()
     start = np.stack([info["x_position"], info["y_position"], info["z_position"]], axis=1)
     start_yaw = info["yaw"].copy()
