@@ -117,7 +117,7 @@ SCHEMA: dict[str, Any] = {
     "seed": Field(0, _int(0)),
     "generations": Field(10, _int(1)),
     "task": {
-        "env_id": Field("AmosWD06-v0", _str),
+        "env_id": Field("AmosWD06-v0", _names),  # a list: one parameter set for every env
         "seconds": Field(10.0, _positive),
         "controller": Field("forward", _str),
         "objective": Field("forward_velocity", _objective),
@@ -206,8 +206,9 @@ def _check_task(cfg: dict[str, Any]) -> None:
     from amos_gym.neural.patterns import PATTERNS
 
     t = cfg["task"]
-    if t["env_id"] not in gym.registry:
-        raise ConfigError(f"task.env_id: unknown id {t['env_id']!r}")
+    for env_id in [t["env_id"]] if isinstance(t["env_id"], str) else t["env_id"]:
+        if env_id not in gym.registry:
+            raise ConfigError(f"task.env_id: unknown id {env_id!r}")
     if t["controller"] != "sensor" and t["controller"] not in PATTERNS:
         raise ConfigError(
             f"task.controller: must be 'sensor' or a Table 1 pattern ({', '.join(PATTERNS)}), "
@@ -222,6 +223,8 @@ def _check_task(cfg: dict[str, Any]) -> None:
     except ValueError as e:
         msg = str(e)
         raise ConfigError(msg if msg.startswith("search.") else f"search.start: {msg}") from None
+    if cfg["strategy"]["name"] == "ens3" and not isinstance(t["env_id"], str):
+        raise ConfigError("task.env_id: ens3 evolves one robot's network; give one id")
     if cfg["strategy"]["name"] == "ens3" and t["controller"] != "sensor":
         raise ConfigError("strategy.name: ens3 evolves the sensor-driven network; set "
                           "task.controller: sensor")  # fmt: skip

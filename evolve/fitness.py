@@ -51,10 +51,14 @@ class Result:
 
 
 class Fitness:
-    """Evaluates populations of one task on fixed seeds through a backend."""
+    """Evaluates populations on fixed seeds through a backend. With several tasks (one
+    parameter set for several robots), the fitness is the mean of the tasks' fitness and the
+    metrics are those of the first task."""
 
-    def __init__(self, task: Task, backend: Any, chunk_size: int = 4, threads: int = 1) -> None:
-        self.task = task
+    def __init__(
+        self, task: Task | Sequence[Task], backend: Any, chunk_size: int = 4, threads: int = 1
+    ) -> None:
+        self.tasks = [task] if isinstance(task, Task) else list(task)
         self.backend = backend
         self.chunk_size = int(chunk_size)
         self.threads = int(threads)
@@ -65,15 +69,21 @@ class Fitness:
         for group in topology_groups(pop):
             for a in range(0, len(group), self.chunk_size):
                 chunks.append(group[a : a + self.chunk_size])
-        jobs = [Job(self.task, tuple(pop[i] for i in c), seeds, self.threads) for c in chunks]
+        jobs = [
+            Job(task, tuple(pop[i] for i in c), seeds, self.threads)
+            for task in self.tasks
+            for c in chunks
+        ]
         results = self.backend.map(run_job, jobs)
         n = len(pop)
-        fitness = np.zeros(n)
+        fitness = np.zeros((len(self.tasks), n))
         metrics: dict[str, np.ndarray] = {}
         steps = 0
-        for c, (f, m, s) in zip(chunks, results, strict=True):
-            fitness[c] = f
-            for k, v in m.items():
-                metrics.setdefault(k, np.zeros((n, len(seeds))))[c] = v
+        for j, (f, m, s) in enumerate(results):
+            t, c = divmod(j, len(chunks))
+            fitness[t, chunks[c]] = f
+            if t == 0:
+                for k, v in m.items():
+                    metrics.setdefault(k, np.zeros((n, len(seeds))))[chunks[c]] = v
             steps += s
-        return Result(fitness, metrics, steps)
+        return Result(fitness.mean(axis=0), metrics, steps)

@@ -79,16 +79,19 @@ def atomic_write(path: Path, data: bytes) -> None:
     os.replace(tmp, path)
 
 
-def make_task(cfg: dict[str, Any], base: ParameterSet) -> Task:
+def make_tasks(cfg: dict[str, Any], base: ParameterSet) -> list[Task]:
+    """The config's tasks: one per env id (one parameter set for several robots)."""
     t = cfg["task"]
-    return Task(
-        t["env_id"],
-        float(t["seconds"]),
-        t["controller"],
-        t["objective"],
-        dict(t["env_kwargs"]),
-        params=base,
-    )
+    ids = [t["env_id"]] if isinstance(t["env_id"], str) else list(t["env_id"])
+    return [
+        Task(i, float(t["seconds"]), t["controller"], t["objective"], dict(t["env_kwargs"]), base)
+        for i in ids
+    ]
+
+
+def make_task(cfg: dict[str, Any], base: ParameterSet) -> Task:
+    """The config's (first) task."""
+    return make_tasks(cfg, base)[0]
 
 
 def _robot(task: Task) -> str:
@@ -151,14 +154,15 @@ class Run:
         self.cfg = cfg
         self.out = Path(out)
         self.base = start_params(cfg["search"]["start"])
-        self.task = make_task(cfg, self.base)
+        self.tasks = make_tasks(cfg, self.base)
+        self.task = self.tasks[0]
         self.robot = _robot(self.task)
         self.structure = cfg["strategy"]["name"] == "ens3"
         self.space = None if self.structure else SearchSpace(cfg["search"]["params"], self.base)
         b = cfg["backend"]
         self.backend = backend or make_backend(b["name"], b["workers"], b["retries"], b["address"])
         ev = cfg["evaluation"]
-        self.fitness = Fitness(self.task, self.backend, ev["chunk_size"], ev["threads"])
+        self.fitness = Fitness(self.tasks, self.backend, ev["chunk_size"], ev["threads"])
         self.strategy = make_strategy(cfg, self.space, self.robot, self.base)
         self.rows: list[dict[str, Any]] = []
         self.evaluations = 0
