@@ -18,6 +18,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "table": ("amos_gym.commands.table", "the behaviour table of the Table 1 actions (markdown)"),
     "params": ("amos_gym.commands.params", "print the parameter table or write a JSON file"),
     "train-np3": ("amos_gym.commands.train_np3", "train the NP3 XNOR network by backpropagation"),
+    "evolve": ("amos_gym.commands.evolve", "evolve controller weights or structure (configs/)"),
 }
 
 

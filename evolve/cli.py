@@ -8,6 +8,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from amos_gym.commands.evolve import add_arguments
 from evolve.config import ConfigError, load_config
 
 
@@ -15,23 +16,16 @@ def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="amos evolve",
         description="Evolve controller parameters (CMA-ES, random search) or structure (ENS3).",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    p.add_argument("config", nargs="?", help="YAML config (see configs/); not with --resume")
-    p.add_argument("--out", help="run folder (default: runs/<config name>)")
-    p.add_argument("--backend", choices=("serial", "process", "ray"), help="override backend.name")
-    p.add_argument("--workers", type=int, help="override backend.workers")
-    p.add_argument("--address", help="Ray cluster address (backend ray)")
-    p.add_argument("--seed", type=int, help="override seed")
-    p.add_argument("--resume", metavar="RUN_DIR", help="continue the run in RUN_DIR exactly")
-    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="override a config value, e.g. strategy.sigma0=0.3")  # fmt: skip
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_arguments(p)
     return p
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    args = parser().parse_args(argv)
+    return run(parser().parse_args(argv))
+
+
+def run(args: argparse.Namespace) -> int:
     from evolve.run import Run
 
     try:

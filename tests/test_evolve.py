@@ -210,3 +210,22 @@ def test_ens3_run_grows_the_preprocessing_from_empty(tmp_path: Path) -> None:
     )
     tr = run_episode(env, policy, 0, steps=task.steps)
     assert M.path_length(tr) == ev.metrics["path_length"][0, 0]
+
+
+def test_amos_evolve_subcommand_and_core_never_imports_evolve(tmp_path: Path) -> None:
+    import ast
+
+    from amos_gym.cli import main as amos_main
+
+    assert amos_main(["evolve", "--resume", str(tmp_path)]) == 2
+    for path in (REPO / "amos_gym").rglob("*.py"):
+        tree = ast.parse(path.read_text())
+        for node in ast.walk(tree):
+            names = []
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom):
+                names = [node.module or ""]
+            if any(n == "evolve" or n.startswith("evolve.") for n in names):
+                # only the subcommand, inside its run(): never at import time
+                assert path.name == "evolve.py" and node.col_offset > 0, path
