@@ -388,3 +388,29 @@ def test_place_obstacle_in_robot_frame_is_seen_by_the_right_sensors() -> None:
     with pytest.raises(ValueError, match="unknown obstacle kind"):
         u.place_obstacle("TREE", 0.0, 0.0)
     env.close()
+
+
+def test_headless_by_default_and_human_mode_needs_a_display() -> None:
+    import subprocess
+    import sys
+
+    code = (
+        "import os, gymnasium as gym, amos_gym\n"
+        "assert os.environ['MUJOCO_GL'] == 'egl'\n"
+        "env = gym.make('AmosWD06-v0', render_mode='rgb_array', width=64, height=48)\n"
+        "env.reset(seed=0); print(env.render().shape)\n"
+        "try:\n    gym.make('AmosWD06-v0', render_mode='human')\n"
+        "except RuntimeError as e:\n    print('human:', e)\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "DISPLAY",
+                                                              "PYOPENGL_PLATFORM")}  # fmt: skip
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert "(48, 64, 3)" in out.stdout and "needs a display" in out.stdout
+
+
+def test_step_before_reset_raises_reset_needed() -> None:
+    env = gym.make("AmosWD06-v0").unwrapped
+    with pytest.raises(gym.error.ResetNeeded, match="reset"):
+        env.step(np.zeros(18))
+    env.close()

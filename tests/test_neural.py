@@ -644,3 +644,11 @@ def test_network_without_synapses_steps() -> None:
     r = NetworkRunner(net.compile([], ["b"]), np.zeros(0), 2)
     out = r.step(np.ones((2, 1)))
     np.testing.assert_allclose(out[:, 1], 1.0 / (1.0 + np.exp(-0.5)))
+
+
+def test_out_of_bounds_parameter_file_warns_with_name_and_bounds() -> None:
+    text = ParameterSet().to_json().replace('"cpg.w11": 1.5', '"cpg.w11": 99')
+    with pytest.warns(UserWarning, match=r"cpg\.w11 = 99 \(bounds \[1, 2\.5\]\)"):
+        ps = ParameterSet.from_json(text)
+    assert ps["cpg.w11"] == 99
+    assert ParameterSet().out_of_bounds() == []  # the paper's values lie inside

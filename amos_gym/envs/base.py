@@ -11,6 +11,7 @@ paper's signs (TC + forward, CTr + elevation, FTi + extension); IR readings and 
 
 from __future__ import annotations
 
+import os
 from typing import Any
 
 import mujoco
@@ -70,6 +71,13 @@ class AmosEnv(MujocoEnv, utils.EzPickle):
             camera=camera,
             **kwargs,
         )
+        if render_mode == "human" and not (
+            os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+        ):
+            raise RuntimeError(
+                "render_mode='human' needs a display (DISPLAY is not set); on a headless "
+                "machine use render_mode='rgb_array' (rendered through EGL)"
+            )
         self.scenario = self.scenario_class(robot=robot, **kwargs)
         self.robot = self.scenario.robot
         self._started = False

@@ -32,6 +32,10 @@ def threshold_ablation(
       mutual inhibition.
 
     NP1 and NP2 (reflex, escape) keep the paper's values.
+
+    Several of these values lie outside the parameters' search bounds on purpose (e.g.
+    ``np4.w_self = 0``, ``np3.hyst_c = 30``): the ablation is a control, not a candidate, and
+    evolution never proposes such values.
     """
     ps = (params or ParameterSet()).copy()
     g = float(gain)

@@ -73,5 +73,6 @@ def load_best(source: str | Path) -> Best:
         raise ValueError(f"unknown parameter names in best file: {unknown}")
     for k, v in data["values"].items():
         ps[k] = v
+    ps.warn_out_of_bounds("best file")
     net = None if data.get("network") is None else Network.from_dict(data["network"])
     return Best(str(data["robot"]), ps, net, dict(data.get("meta") or {}))

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
@@ -251,4 +252,23 @@ class ParameterSet:
             raise ValueError(f"unknown parameter names in file: {unknown}")
         for k, v in values.items():
             ps[k] = v
+        ps.warn_out_of_bounds("parameter file")
         return ps
+
+    def out_of_bounds(self) -> list[str]:
+        """Names of the parameters whose value lies outside their bounds."""
+        return [
+            p.name for p, v in zip(self.specs, self.values, strict=True) if not p.low <= v <= p.high
+        ]
+
+    def warn_out_of_bounds(self, where: str = "parameters") -> None:
+        """A warning naming every value outside its parameter's bounds (evolution never
+        proposes one; a hand-edited file or a preset may hold one on purpose)."""
+        bad = self.out_of_bounds()
+        if bad:
+            detail = ", ".join(
+                f"{n} = {self[n]:g} (bounds [{self.specs[self._index[n]].low:g}, "
+                f"{self.specs[self._index[n]].high:g}])"
+                for n in bad
+            )
+            warnings.warn(f"{where}: outside the bounds: {detail}", UserWarning, stacklevel=3)
