@@ -4,7 +4,7 @@
 # amos evolve configs/obstacles_cmaes.yaml --out runs/obstacles_cmaes
 name: obstacles_cmaes
 seed: 0
-generations: 12
+generations: 30
 task:
   env_id: AmosWD06Obstacles-v0
   seconds: 30.0

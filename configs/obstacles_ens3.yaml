@@ -5,7 +5,7 @@
 # amos evolve configs/obstacles_ens3.yaml --out runs/obstacles_ens3
 name: obstacles_ens3
 seed: 0
-generations: 12
+generations: 30
 task:
   env_id: AmosWD06Obstacles-v0
   seconds: 30.0
