@@ -139,17 +139,49 @@ def measure(task: Task, repeats: int) -> dict[str, float]:
     }
 
 
+def script_cost(env_id: str, n: int = 64, steps: int = 100) -> dict[str, float]:
+    """Microseconds per row and step of the task's per-row Python (script and reward, which
+    loop over rows) against the physics of the same rows (one thread)."""
+    task = Task(env_id, steps * 0.04, controller="sensor", env_kwargs={"sensor_noise": 0.05})
+    rows = Rows(task.scenario(), n, threads=1)
+    sc, ph = rows.scenario, rows.physics
+    spent = {"script": 0.0, "reward": 0.0, "physics": 0.0}
+
+    def timed(key: str, fn):
+        def wrapper(*a, **k):
+            t = time.perf_counter()
+            out = fn(*a, **k)
+            spent[key] += time.perf_counter() - t
+            return out
+
+        return wrapper
+
+    sc.pre_step = timed("script", sc.pre_step)
+    sc.reward = timed("reward", sc.reward)
+    ph.step = timed("physics", ph.step)
+    values = np.stack([p.values for p in population(n)])
+    policy = make_policy(task, rows, values, None)
+    idx = np.arange(n)
+    obs, _ = rows.reset(idx, [np.random.default_rng(i) for i in range(n)])
+    for _ in range(steps):
+        act, _ = policy.predict(obs)
+        obs, *_ = rows.step(idx, act)
+    rows.close()
+    return {k: 1e6 * v / (n * steps) for k, v in spent.items()}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seconds", type=float, default=4.0, help="episode length (s)")
     ap.add_argument("--repeats", type=int, default=3, help="runs per figure (best is kept)")
+    ap.add_argument("--scripts-only", action="store_true", help="only the task-script costs")
     args = ap.parse_args()
     print(
         f"{platform.processor() or platform.machine()}, {platform.python_version()}, "
         f"mujoco {mujoco.__version__}, gymnasium {gym.__version__}; B = {B} x 1 seed, "
         f"best of {args.repeats}; control steps per second"
     )
-    for name, t in TASKS.items():
+    for name, t in TASKS.items() if not args.scripts_only else ():
         task = Task(t.env_id, args.seconds, t.controller, t.objective, t.env_kwargs)
         r = measure(task, args.repeats)
         print(f"\n{name} ({task.env_id}, controller {task.controller!r})")
@@ -169,6 +201,15 @@ def main() -> None:
             print(
                 f"  {label:44s} {value:6.2f}  (target {op} {target}: {'met' if ok else 'NOT met'})"
             )
+
+    print("\nper-row task scripts (loops over rows), us per row and step, 64 rows, 1 thread")
+    for env_id in ("AmosWD06-v0", "AmosWD06Obstacles-v0", "AmosWD06Escape-v0", "AmosWD06Reflex-v0"):
+        c = script_cost(env_id)
+        share = (c["script"] + c["reward"]) / c["physics"]
+        print(
+            f"  {env_id:24s} script {c['script']:5.1f}  reward {c['reward']:5.1f}  "
+            f"physics {c['physics']:6.1f}  ({share:.1%} of the physics)"
+        )
 
 
 if __name__ == "__main__":
