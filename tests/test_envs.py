@@ -414,3 +414,18 @@ def test_step_before_reset_raises_reset_needed() -> None:
     with pytest.raises(gym.error.ResetNeeded, match="reset"):
         env.step(np.zeros(18))
     env.close()
+
+
+@pytest.mark.parametrize("env_id", ["AmosWD06-v0", "AmosWD08Obstacles-v0"])
+def test_observation_bounds_are_finite_and_documented(env_id: str) -> None:
+    from amos_gym.envs.sensing import ANGULAR_VELOCITY_BOUND, LINEAR_VELOCITY_BOUND
+
+    env = gym.make(env_id)
+    space = env.observation_space
+    assert np.all(np.isfinite(space.low)) and np.all(np.isfinite(space.high))
+    vel = env.unwrapped.observation_structure["velocities"]
+    np.testing.assert_array_equal(
+        space.high[vel], [LINEAR_VELOCITY_BOUND] * 3 + [ANGULAR_VELOCITY_BOUND] * 3
+    )
+    assert np.all(np.abs(space.low) <= 10.0) and np.all(np.abs(space.high) <= 10.0)
+    env.close()

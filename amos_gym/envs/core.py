@@ -160,9 +160,7 @@ class Rows:
         self.datas = datas if datas is not None else [mujoco.MjData(model) for _ in range(self.n)]
         self.index = SceneIndex.build(model, sc.robot, sc.drive_tail, sc.obstacle_geoms(model))
         self.dt = float(model.opt.timestep) * sc.frame_skip
-        self.sensing = Sensing(
-            model, self.index, sc.include, sc.obs_groups(), sc.sensor_noise, sc.max_qvel
-        )
+        self.sensing = Sensing(model, self.index, sc.include, sc.obs_groups(), sc.sensor_noise)
         self.actuation = Actuation(model, self.index, sc.drive_tail)
         self.delay = ServoDelay(self.n, sc.servo_latency, len(self.index.act_ids))
         self.physics = Physics(

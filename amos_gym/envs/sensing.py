@@ -11,7 +11,8 @@ group               size        content
                                 distance (0 = nothing in range), in [0, 1]
 ``ud``              1           UD = (1 - z_world . z_trunk) / 2, 0 upright, 1 upside down
 ``orientation``     3           gravity direction in the trunk frame (unit vector)
-``velocities``      6           trunk linear (m/s) and angular (rad/s) velocity, trunk frame
+``velocities``      6           trunk linear (m/s, clipped to +-2) and angular (rad/s, clipped
+                                to +-10) velocity, trunk frame
 task groups         ...         e.g. ``command`` (walking): per-row values set at reset
 ==================  ==========  ===================================================================
 
@@ -33,6 +34,12 @@ import numpy as np
 
 from amos_gym.envs.scene import SceneIndex
 
+#: Bounds of the ``velocities`` group: |trunk linear velocity| (m/s) and |angular velocity|
+#: (rad/s). Random and bang-bang actions on both robots reach about 0.9 m/s and 5.2 rad/s
+#: (measured); a larger value is clipped (a diverging state is caught by ``max_qvel``).
+LINEAR_VELOCITY_BOUND = 2.0
+ANGULAR_VELOCITY_BOUND = 10.0
+
 #: Observation groups of every env, in observation order (then the task's groups).
 BASE_GROUPS = ("joint_angles", "foot_contacts", "ir", "ud", "orientation", "velocities")
 
@@ -52,7 +59,6 @@ class Sensing:
         include: Mapping[str, bool],
         task_groups: Mapping[str, tuple[int, float, float]],
         sensor_noise: float,
-        max_qvel: float,
     ) -> None:
         m, r = model, index.robot
         self.robot = r
@@ -68,7 +74,7 @@ class Sensing:
         inv_load = 1.0 / max(index.weight * 2.0 / nl, 1e-9)
         zx, zy, zz = adr("env_xaxis"), adr("env_yaxis"), adr("env_zaxis")
         vel, gyro = adr("env_vel"), adr("env_gyro")
-        mq = 2.0 * float(max_qvel)
+        lin, ang = LINEAR_VELOCITY_BOUND, ANGULAR_VELOCITY_BOUND
         # name -> (sensordata indices, scale, offset, low, high); the IR entries are replaced by
         # the reading model, the task groups by their per-row values.
         groups: dict[str, tuple[list[int], object, object, float, float]] = {
@@ -83,7 +89,7 @@ class Sensing:
             "ir": ([adr(f"IR_{x}") for x in r.ir_names], 1.0, 0.0, 0.0, 1.0),
             "ud": ([adr("trunk_zaxis") + 2], -0.5, 0.5, 0.0, 1.0),
             "orientation": ([zx + 2, zy + 2, zz + 2], -1.0, 0.0, -1.0, 1.0),
-            "velocities": ([vel, vel + 1, vel + 2, gyro, gyro + 1, gyro + 2], 1.0, 0.0, -mq, mq),
+            "velocities": ([vel, vel + 1, vel + 2, gyro, gyro + 1, gyro + 2], 1.0, 0.0, -1, 1),
         }
         for name, (size, lo, hi) in task_groups.items():
             groups[name] = ([0] * size, 0.0, 0.0, lo, hi)
@@ -95,8 +101,12 @@ class Sensing:
             idx += ix
             scale.append(np.broadcast_to(np.asarray(sc, dtype=np.float64), (k,)))
             offset.append(np.broadcast_to(np.asarray(of, dtype=np.float64), (k,)))
-            low.append(np.full(k, float(lo)))
-            high.append(np.full(k, float(hi)))
+            if name == "velocities":  # per element: linear, then angular
+                low.append(np.r_[np.full(3, -lin), np.full(3, -ang)])
+                high.append(np.r_[np.full(3, lin), np.full(3, ang)])
+            else:
+                low.append(np.full(k, float(lo)))
+                high.append(np.full(k, float(hi)))
         self._idx = np.array(idx, dtype=np.intp)
         self._scale = np.concatenate(scale)
         self._offset = np.concatenate(offset)

@@ -151,14 +151,15 @@ class AmosWalkEnv(AmosEnv):
     | `ir`            | 7         | IR FR, FL, R1, L1, R2, L2, RP in [0, 1] (0: nothing in range) |
     | `ud`            | 1         | upside-down signal UD in [0, 1] (0 upright, 1 upside down)    |
     | `orientation`   | 3         | gravity direction in the trunk frame (unit vector)            |
-    | `velocities`    | 6         | trunk linear (m/s) and angular (rad/s) velocity, trunk frame  |
+    | `velocities`    | 6         | trunk linear (m/s, +-2) and angular (rad/s, +-10) velocity    |
     | `command`       | 3         | target (vx, vy, yaw_rate), m/s and rad/s                      |
 
     All groups come from MuJoCo sensors read in one gather (``q_*``, ``contact_*``, ``IR_*``,
     ``trunk_zaxis`` of the robot model, and ``env_*`` axis, velocimeter and gyro sensors that the
     env adds at the trunk frame). IR distances become readings through the robot's
-    ``ir_reading``. ``sensor_noise`` adds zero-mean Gaussian noise of that std to IR and UD (then
-    clipped to [0, 1]).
+    ``ir_reading``. ``sensor_noise`` adds zero-mean Gaussian noise of that std to every IR
+    reading and to UD after the reading model, then clips into [0, 1] (``envs.sensing``), so a
+    ray that sees nothing reads ``max(N(0, sigma^2), 0)``.
 
     ## Rewards
     ``reward = reward_linear + reward_yaw - ctrl_cost - contact_cost`` with, per control step,
@@ -177,7 +178,8 @@ class AmosWalkEnv(AmosEnv):
     still; LaR / LaL -+0.06 m/s sideways (y is left); the diagonals FDiR, BDiR, FDiL, BDiL
     0.05 m/s along both axes. ``info`` holds each term (``reward_linear``, ``reward_yaw``,
     ``reward_ctrl``, ``reward_contact``), the velocities, ``power`` (sum |actuator force *
-    velocity|, W) and ``cost_of_transport`` = power / (m g |v|).
+    velocity|, W) and ``positive_power`` (sum max(force * velocity, 0), W). The cost of
+    transport is an episode figure: ``amos_gym.rollout.metrics.cost_of_transport``.
 
     ## Starting State
     The model's ``home`` keyframe (else ``qpos0``): trunk at the origin facing +x, servos holding
