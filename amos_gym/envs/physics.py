@@ -85,7 +85,7 @@ class Physics:
         self.force[r] = d.actuator_force
         self.velocity[r] = d.actuator_velocity
         counts = d.warning.number
-        bad = bool(counts[_WARN].any())
+        bad = bool(counts[_WARN[0]] or counts[_WARN[1]] or counts[_WARN[2]])
         if bad:
             for i in _WARN:  # cleared once reported
                 d.warning[i].number = 0
