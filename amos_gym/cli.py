@@ -23,7 +23,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from amos_gym import __version__
+
     parser = argparse.ArgumentParser(prog="amos", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"amos-gym {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, (module, help_text) in COMMANDS.items():
         p = sub.add_parser(name, help=help_text, description=help_text)
