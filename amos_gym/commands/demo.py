@@ -16,6 +16,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seconds", type=float, default=40.0)
     p.add_argument("--out", default="out/demo", help="output folder")
     p.add_argument("--params", help="JSON parameter file (amos-gym/params-v1)")
+    p.add_argument("--sensor-noise", type=float, default=0.0, help="IR and UD noise std")
     p.add_argument("--no-video", action="store_true", help="skip the video")
 
 
@@ -23,30 +24,35 @@ def run(args: argparse.Namespace) -> int:
     import gymnasium as gym
 
     import amos_gym  # noqa: F401
+    from amos_gym.contract import CONTROL_DT
     from amos_gym.control import SensorDrivenPolicy
-    from amos_gym.experiments.record import rollout
-    from amos_gym.plotting import plot_path, plot_sensor_driven
+    from amos_gym.figures.plotting import plot_path, plot_sensor_driven, save
     from amos_gym.robots import get_robot
+    from amos_gym.rollout import run_episode
 
     spec = get_robot(args.robot)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    steps = round(args.seconds * 25)
+    steps = round(args.seconds / CONTROL_DT)
     env = gym.make(
         f"Amos{spec.name.upper()}Obstacles-v0",
         arena_seed=args.arena,
+        sensor_noise=args.sensor_noise,
         render_mode=None if args.no_video else "rgb_array",
-        max_episode_steps=steps + 1,
+        max_episode_steps=steps,
     )
-    policy = SensorDrivenPolicy.from_env(env, params=args.params)
-    video = None if args.no_video else out / "demo.mp4"
-    trace = rollout(env, policy, steps, seed=args.arena, video=video, progress=True)
-    footprints = env.unwrapped.arena.footprints()
-    env.close()
+    try:
+        policy = SensorDrivenPolicy.from_env(env, params=args.params)
+        video = None if args.no_video else out / "demo.mp4"
+        trace = run_episode(env, policy, args.arena, steps, video=video, progress=True)
+        footprints = env.unwrapped.arena.footprints()
+    finally:
+        env.close()
     title = f"{spec.title}, sensor-driven control in arena {args.arena} (compare Figs. 23-25)"
-    fig = plot_sensor_driven(trace, out / "demo_signals.png", title=title)
-    path = plot_path(
-        trace, out / "demo_path.png", f"{spec.title} path, arena {args.arena}", footprints
+    fig = save(plot_sensor_driven(trace, title=title), out / "demo_signals.png")
+    path = save(
+        plot_path(trace, f"{spec.title} path, arena {args.arena}", footprints),
+        out / "demo_path.png",
     )
     if video:
         print(f"video:   {video}")

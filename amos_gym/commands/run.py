@@ -21,11 +21,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    import gymnasium as gym
+    import math
 
     import amos_gym  # noqa: F401  (registers the envs)
-    from amos_gym.control import LocomotionPolicy
-    from amos_gym.experiments.record import rollout
+    from amos_gym.contract import CONTROL_DT
+    from amos_gym.experiments.behaviour import pattern_run
     from amos_gym.neural.patterns import pattern_inputs
     from amos_gym.robots import get_robot
 
@@ -33,29 +33,22 @@ def run(args: argparse.Namespace) -> int:
     patterns = [s.strip() for s in args.pattern.split(",") if s.strip()]
     for name in patterns:
         pattern_inputs(name)  # validates, listing the valid names
-    steps = round(args.seconds * 25)
-    schedule = [(i * steps // len(patterns), name) for i, name in enumerate(patterns)]
-    env = gym.make(
-        f"Amos{spec.name.upper()}-v0",
-        render_mode="rgb_array" if args.video else None,
-        terminate_when_upside_down=False,
-        max_episode_steps=steps + 1,
-    )
-    policy = LocomotionPolicy(spec.name, pattern=patterns[0], params=args.params)
-    trace = rollout(env, policy, steps, seed=args.seed, video=args.video, schedule=schedule)
-    env.close()
-    x0, y0, yaw0 = trace.xy_yaw[0]
-    x1, y1, yaw1 = trace.xy_yaw[-1]
-    secs = len(trace.actions) * trace.dt
+    steps = round(args.seconds / CONTROL_DT)
+    cuts = [i * steps // len(patterns) for i in range(len(patterns) + 1)]
+    segments = [(name, cuts[i + 1] - cuts[i]) for i, name in enumerate(patterns)]
+    trace = pattern_run(spec.name, segments, seed=args.seed, params=args.params, video=args.video)
+    (x0, y0), (x1, y1) = trace.xy[0], trace.xy[-1]
+    turn = (trace.yaw[-1] - trace.start_yaw + math.pi) % (2 * math.pi) - math.pi
     print(
-        f"{spec.title} {args.pattern}: {secs:.1f} s, displacement ({x1 - x0:+.3f}, "
-        f"{y1 - y0:+.3f}) m, heading change {yaw1 - yaw0:+.2f} rad"
+        f"{spec.title} {args.pattern}: {trace.steps * trace.dt:.1f} s, displacement "
+        f"({x1 - x0:+.3f}, {y1 - y0:+.3f}) m, heading change {turn:+.2f} rad"
     )
     if args.video:
         print(f"video: {args.video}")
     if args.plot:
-        from amos_gym.plotting import plot_leg_and_gait
+        from amos_gym.figures.behaviour import plot_leg_and_gait
+        from amos_gym.figures.plotting import save
 
         title = f"{spec.title}, {args.pattern}: (a) joint signals of leg {args.leg}, (b) gait"
-        print(f"plot: {plot_leg_and_gait(trace, args.plot, leg=args.leg, title=title)}")
+        print(f"plot: {save(plot_leg_and_gait(trace, leg=args.leg, title=title), args.plot)}")
     return 0

@@ -29,11 +29,13 @@ def run(args: argparse.Namespace) -> int:
     print(f"### {spec.title}: {args.seconds:g} s per action after {args.settle:g} s settling\n")
     print(to_markdown(rows))
     if args.plane:
-        from amos_gym.experiments.behaviour import input_plane, plot_input_plane
+        from amos_gym.experiments.behaviour import input_plane
+        from amos_gym.figures.behaviour import plot_input_plane
+        from amos_gym.figures.plotting import save
 
         plane = input_plane(spec.name, n=args.plane_grid, params=args.params)
         title = f"{spec.title}: Fig. 11, the (I4, I5) plane (I1 = 0, I2 = 1, I3 = 1)"
-        print(f"plane: {plot_input_plane(plane, args.plane, title=title)}")
+        print(f"plane: {save(plot_input_plane(plane, title=title), args.plane)}")
     fwd = next(r.vx for r in rows if r.action == "forward")
     fails = [f for r in rows if r.action in ACTIONS for f in check(r, fwd)]
     return 1 if fails else 0

@@ -1,26 +1,61 @@
 """The behaviour table: every Table 1 action on a robot, measured in simulation (Sect. 4).
 
 Each action runs for ``settle + seconds`` of simulated time from the ``home`` keyframe in the
-flat-ground walking env, driven by :class:`~amos_gym.control.LocomotionPolicy`. After the
-settling time we record the mean heading-frame velocity (vx forward, vy left), the mean yaw
-rate, the fraction of time with at least n/2 feet on the ground, the alternation of the two
-leg groups (from the foot contacts) and, for the reflex, the time to reach the posture.
+flat-ground walking env, driven by :class:`~amos_gym.control.LocomotionPolicy` through
+:func:`amos_gym.rollout.run_episode`. After the settling time :mod:`amos_gym.rollout.metrics`
+gives the mean heading-frame velocity (vx forward, vy left), the mean yaw rate, the fraction of
+time with at least n/2 feet on the ground and the alternation of the two leg groups; for the
+reflex, the time to reach the posture. :func:`pattern_run` walks through a sequence of patterns
+(Figs. 12-16) and :func:`segment_table` measures each segment.
+
+``python -m amos_gym.experiments.behaviour --markdown > docs/behaviour_table.md`` regenerates
+the document.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass, field
 
 import gymnasium as gym
 import numpy as np
 
+from amos_gym.contract import CONTROL_DT
 from amos_gym.control import LocomotionPolicy, load_params
 from amos_gym.control.policies import ParamsArg
+from amos_gym.envs.walk import COMMANDS
+from amos_gym.experiments.signals import segments
+from amos_gym.neural.analysis import phase_lead
 from amos_gym.neural.patterns import ACTIONS, CURVES
 from amos_gym.robots import get_robot
+from amos_gym.rollout import Trace, run_episode
+from amos_gym.rollout import metrics as M
 
-CONTACT_ON = 0.05  # foot-contact observation above which a foot counts as down
 REFLEX_POSTURE_TOL = 0.2  # 10 % of the normalised joint range [-1, 1]
+#: Steps per pattern segment of :func:`pattern_run` (6 s at 25 Hz) and the steps skipped at the
+#: start of each segment before it is measured (the transition).
+SEGMENT_STEPS = 150
+SETTLE_STEPS = 25
+#: Short labels of the patterns, as in the paper's figures.
+LABELS: dict[str, str] = {
+    "forward": "F",
+    "backward": "B",
+    "turn_left": "TL",
+    "turn_right": "TR",
+    "marching": "M",
+    "fdir": "FDiR",
+    "bdir": "BDiR",
+    "lar": "LaR",
+    "fdil": "FDiL",
+    "bdil": "BDiL",
+    "lal": "LaL",
+    "reflex": "Reflex",
+    "curve_fl": "FL",
+    "curve_fr": "FR",
+    "curve_bl": "BL",
+    "curve_br": "BR",
+}
 
 
 @dataclass
@@ -40,6 +75,24 @@ class BehaviourRow:
         return float(np.hypot(self.vx, self.vy))
 
 
+def walk_env(robot: str, command: str, steps: int, **env_kwargs) -> gym.Env:
+    """The flat-ground walking env (never terminated for being upside down), ``steps`` long."""
+    return gym.make(
+        f"Amos{get_robot(robot).name.upper()}-v0",
+        command=command if command in COMMANDS else "marching",
+        terminate_when_upside_down=False,
+        max_episode_steps=int(steps),
+        **env_kwargs,
+    )
+
+
+def reflex_time(tr: Trace, tol: float = REFLEX_POSTURE_TOL) -> float:
+    """s from the start until every joint angle is within ``tol`` of the note-7 posture."""
+    q = np.asarray(tr.observations["joint_angles"])
+    ok = np.all(np.abs(q - get_robot(tr.robot).reflex_activation) <= tol, axis=1)
+    return float(tr.t[np.argmax(ok)]) if ok.any() else math.nan
+
+
 def measure(
     robot: str,
     action: str | None = None,
@@ -50,54 +103,115 @@ def measure(
     seed: int = 0,
     **env_kwargs,
 ) -> BehaviourRow:
+    """One action (a Table 1 pattern or fixed ``inputs`` I1..I5), measured after ``settle``."""
     spec = get_robot(robot)
-    ps = load_params(params)
-    command = action if action in ACTIONS else "marching"
-    env = gym.make(
-        f"Amos{spec.name.upper()}-v0",
-        command=command,
-        terminate_when_upside_down=False,
-        max_episode_steps=int((settle + seconds) * 25) + 10,
-        **env_kwargs,
-    )
+    steps = round((settle + seconds) / CONTROL_DT)
+    env = walk_env(spec.name, action or "marching", steps, **env_kwargs)
     pattern = None if inputs is not None else action
-    pol = LocomotionPolicy(spec.name, pattern=pattern, inputs=inputs, params=ps)
-    obs, info = env.reset(seed=seed)
-    u = env.unwrapped
-    sl_c, sl_q = u.observation_structure["foot_contacts"], u.observation_structure["joint_angles"]
-    n_settle, n = int(settle * 25), int(seconds * 25)
-    vx, vy, wz, down = [], [], [], []
-    reflex_t = float("nan")
-    target = spec.reflex_activation
-    for k in range(n_settle + n):
-        a, _ = pol.predict(obs)
-        obs, _, term, trunc, info = env.step(a)
-        if term or trunc:
-            break
-        if action == "reflex" and np.isnan(reflex_t):
-            if np.all(np.abs(obs[sl_q] - target) <= REFLEX_POSTURE_TOL):
-                reflex_t = (k + 1) / 25.0
-        if k >= n_settle:
-            vx.append(info["forward_velocity"])
-            vy.append(info["lateral_velocity"])
-            wz.append(info["yaw_rate"])
-            down.append(obs[sl_c] > CONTACT_ON)
-    env.close()
-    down_a = np.array(down, dtype=float)
-    groups = spec.groups
-    ga, gb = down_a[:, groups > 0].sum(1), down_a[:, groups < 0].sum(1)
-    alt = -float(np.corrcoef(ga, gb)[0, 1]) if ga.std() > 0 and gb.std() > 0 else 0.0
+    pol = LocomotionPolicy(spec.name, pattern=pattern, inputs=inputs, params=load_params(params))
+    try:
+        tr = run_episode(env, pol, seed)
+    finally:
+        env.close()
+    vx, vy = M.mean_velocity(tr, settle)
     return BehaviourRow(
         robot=spec.name,
         action=action or "inputs",
-        vx=100.0 * float(np.mean(vx)),
-        vy=100.0 * float(np.mean(vy)),
-        yaw_rate=float(np.degrees(np.mean(wz))),
-        support=float(np.mean(down_a.sum(1) >= spec.n_legs // 2)),
-        alternation=alt,
-        reflex_time=reflex_t,
-        extra={"steps": len(vx)},
+        vx=100.0 * vx,
+        vy=100.0 * vy,
+        yaw_rate=math.degrees(M.mean_yaw_rate(tr, settle)),
+        support=M.support_fraction(tr, settle),
+        alternation=M.group_alternation(tr, settle),
+        reflex_time=reflex_time(tr) if action == "reflex" else math.nan,
+        extra={"steps": int(np.count_nonzero(tr.t > settle))},
     )
+
+
+# --------------------------------------------------------------------------- pattern sequences
+def _as_segments(patterns: Iterable[str | tuple[str, int]], steps: int) -> list[tuple[str, int]]:
+    out = []
+    for p in patterns:
+        name, n = (p, steps) if isinstance(p, str) else (p[0], int(p[1]))
+        if n < 1:
+            raise ValueError(f"segment {name!r} needs at least one step, got {n}")
+        out.append((name, n))
+    if not out:
+        raise ValueError("give at least one pattern")
+    return out
+
+
+def pattern_run(
+    robot: str,
+    patterns: Sequence[str | tuple[str, int]],
+    steps: int = SEGMENT_STEPS,
+    seed: int = 0,
+    params: ParamsArg = None,
+    video: str | None = None,
+) -> Trace:
+    """Walk through ``patterns`` on flat ground with the locomotion network (Figs. 12-16).
+
+    ``patterns``: Table 1 names (``forward``, ``lar``, ...) or Fig. 15 curves (``curve_fl``,
+    ...), each for ``steps`` control steps, or ``(name, n_steps)`` pairs. The trace's
+    ``labels`` hold the pattern of every step.
+    """
+    segs = _as_segments(patterns, steps)
+    schedule, k = [], 0
+    for name, n in segs:
+        schedule.append((k, name))
+        k += n
+    env = walk_env(robot, segs[0][0], k, render_mode="rgb_array" if video else None)
+    try:
+        pol = LocomotionPolicy(robot, pattern=segs[0][0], params=params)
+        return run_episode(env, pol, seed, k, schedule=schedule, video=video)
+    finally:
+        env.close()
+
+
+def segment_table(tr: Trace, settle: int = SETTLE_STEPS, leg: str = "L1") -> list[dict]:
+    """Per pattern segment of ``tr.labels``, after ``settle`` steps: mean vx, vy (cm/s), yaw rate
+    (deg/s), the fewest feet down, the alternation of the two leg groups, the amplitude
+    (max - min) of the ``leg``'s TC, CTr, FTi angles and the phase (deg) by which its TC angle
+    leads its CTr angle (NaN when either is flat)."""
+    i = tr.leg_names.index(leg)
+    q_all = np.asarray(tr.observations["joint_angles"])
+    rows = []
+    for label, s, e in segments(tr.labels):
+        s2 = min(s + settle, e - 1)
+        t0, t1 = s2 * tr.dt, e * tr.dt  # the steps s2 .. e - 1
+        vx, vy = M.mean_velocity(tr, t0, t1)
+        q = q_all[s2:e, 3 * i : 3 * i + 3]
+        flat = q[:, 0].std() < 1e-3 or q[:, 1].std() < 1e-3
+        down = np.asarray(tr.foot_contacts)[s2:e] > M.CONTACT_ON
+        rows.append(
+            {
+                "pattern": label,
+                "label": LABELS.get(label, label),
+                "start": s,
+                "stop": e,
+                "vx": 100.0 * vx,
+                "vy": 100.0 * vy,
+                "yaw_rate": math.degrees(M.mean_yaw_rate(tr, t0, t1)),
+                "min_feet_down": int(down.sum(1).min()),
+                "alternation": M.group_alternation(tr, t0, t1),
+                "amp_tc": float(np.ptp(q[:, 0])),
+                "amp_ctr": float(np.ptp(q[:, 1])),
+                "amp_fti": float(np.ptp(q[:, 2])),
+                "tc_leads_ctr": math.nan if flat else math.degrees(phase_lead(q[:, 0], q[:, 1])),
+            }
+        )
+    return rows
+
+
+def format_table(rows: Sequence[dict], keys: Sequence[str] | None = None) -> str:
+    """A fixed-width text table of ``rows`` (floats with 2 decimals)."""
+    if not rows:
+        return ""
+    keys = list(keys or rows[0].keys())
+    cells = [list(keys)]
+    for r in rows:
+        cells.append([f"{r[k]:+.2f}" if isinstance(r[k], float) else str(r[k]) for k in keys])
+    width = [max(len(c[j]) for c in cells) for j in range(len(keys))]
+    return "\n".join("  ".join(c[j].rjust(width[j]) for j in range(len(keys))) for c in cells)
 
 
 def check(row: BehaviourRow, forward_speed: float) -> list[str]:
@@ -200,31 +314,3 @@ def input_plane(
     out["I4"] = vals
     out["I5"] = vals
     return out
-
-
-def plot_input_plane(plane: dict[str, np.ndarray], path, title: str = ""):
-    """Fig. 11 analogue: forward speed and yaw rate over the (I4, I5) plane."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.8))
-    ext = (plane["I5"][0], plane["I5"][-1], plane["I4"][0], plane["I4"][-1])
-    for ax, key, label, cmap in (
-        (axes[0], "vx", "forward speed vx (cm/s)", "RdBu_r"),
-        (axes[1], "yaw_rate", "yaw rate (deg/s, + = left)", "PuOr_r"),
-    ):
-        z = plane[key]
-        lim = float(np.abs(z).max()) or 1.0
-        im = ax.imshow(z, origin="lower", extent=ext, cmap=cmap, vmin=-lim, vmax=lim)
-        ax.plot([-1, 1], [-1, 1], "k--", lw=0.8)
-        ax.set_xlabel("I5 (right VRN)")
-        ax.set_ylabel("I4 (left VRN)")
-        ax.set_title(label)
-        fig.colorbar(im, ax=ax, shrink=0.85)
-    fig.suptitle(title or "Fig. 11: the (I4, I5) input plane (I1 = 0, I2 = 1, I3 = 1)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path

@@ -1,64 +1,53 @@
-"""Obstacle avoidance with the paper's preprocessing in the loop (Sects. 6.2 and 7.3, Figs. 19-20,
-23-25).
+"""Obstacle avoidance in seeded arenas with the paper's preprocessing in the loop (Sects. 6.2,
+7.3, Figs. 19-20).
 
-What is measured here:
-
-- :func:`arena_run` / :func:`obstacle_table`: the sensor-driven controller (Fig. 28) in the seeded
-  arenas of ``AmosWD06Obstacles-v0`` (``arena_seed`` 0..9, 120 s each). Per arena: the path
-  length, the collision events, and the time stuck, where *stuck* means that the trunk stayed
-  inside a disc of :data:`STUCK_RADIUS` (10 cm) for :data:`STUCK_TIME` (20 s) or longer; the env
-  counts the time from the 20th second on (``info["stuck_time"]``). A spot turn of ~10 s is thus
-  not stuck.
-- :func:`threshold_ablation`: NP3 and NP4 replaced by memoryless thresholds at the same switch-on
-  levels (no hysteresis, no mutual inhibition), the ablation of the paper's claim that the
-  recurrent preprocessing prevents deadlocks (Sect. 6.2: "prevent it from getting stuck in a
-  corner or a deadlock situation").
 - :func:`switch_levels`: the quasi-static switch-on / switch-off levels of NP2, the NP3 input
-  units and NP4 (Figs. 18f, 20c), for the ablation and the escape test.
-- :class:`PersistentTurnPolicy`: a fix beyond the paper for the ping-pong trap in gaps: once NP4
-  starts a spot turn, its direction is held until the heading (integrated from the trunk's yaw
-  rate in the ``velocities`` observation) has changed by ``min_turn_deg``. Off by default
-  (``enabled=False`` behaves exactly as :class:`SensorDrivenPolicy`).
-- Noise: the same runs with ``sensor_noise`` (zero-mean Gaussian on IR and UD, clipped to [0, 1]
-  by the env), and the number of switches of the hysteresis units against the memoryless
-  thresholds on the same noisy sensor stream (a shadow controller).
-- :func:`scene_trial`: the three scripted situations of Figs. 23-25 (an obstacle beside the left
-  middle leg, one at the front left, a wall met head-on).
+  units and NP4 (Figs. 18f, 20c).
+- :func:`arena_table`: the variants of :mod:`.presets` (the paper's controller, the NP4 bias
+  preset, the memoryless ablation) in the arenas of ``AmosWD0xObstacles-v0`` (``arena_seed`` =
+  reset seed), all stepped together by :func:`amos_gym.rollout.evaluate`. Per arena: the time
+  stuck (:mod:`amos_gym.envs.stuck`: any 20 s window in which every trunk position lies within
+  10 cm of the window's mean; a run is *stuck* when its stuck time is > 0), the ground covered,
+  the collision events and the path, all from :mod:`amos_gym.rollout.metrics`.
+- :func:`arena_run`: one arena through :func:`amos_gym.rollout.run_episode`, for what needs the
+  controller's signals: the switches of NP3 and NP4, the switches of the *other* preprocessing
+  (paper <-> ablation) stepped on the same sensor readings, and
+  :class:`~amos_gym.control.PersistentTurnPolicy` (beyond the paper).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import asdict, dataclass, field
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
-from amos_gym.control import SensorDrivenPolicy, load_params
-from amos_gym.control.persistence import PERSIST_DEG, PersistentTurnPolicy
+from amos_gym.contract import CONTROL_DT, SENSOR_NAMES
+from amos_gym.control import PersistentTurnPolicy, SensorDrivenPolicy
 from amos_gym.control.policies import ParamsArg
+from amos_gym.experiments import presets
+from amos_gym.experiments.signals import SWITCH_SIGNALS, count_switches, sensor_stream
 from amos_gym.neural import ParameterSet, SensorDrivenController
-from amos_gym.neural.ablation import threshold_ablation
-from amos_gym.neural.preprocessing import SENSOR_NAMES
+from amos_gym.rollout import Task, Trace, evaluate, run_episode
+from amos_gym.rollout import metrics as M
 
-#: Control period (s) of the paper's controllers, 25 Hz.
-DT = 0.04
-#: Stuck criterion of this experiment: inside a 10 cm disc for 20 s.
-STUCK_RADIUS = 0.10
-STUCK_TIME = 20.0
-#: Episode length (s) and arenas of the full comparison.
+#: Episode length (s) of the arena runs.
 EPISODE_SECONDS = 120.0
+#: Development arenas (the tables and the tests) and held-out arenas (reported beside them).
 ARENA_SEEDS: tuple[int, ...] = tuple(range(10))
-#: Documented noise level for the noise runs: std of the zero-mean Gaussian on IR and UD.
+HELDOUT_SEEDS: tuple[int, ...] = tuple(range(100, 120))
+#: Std of the zero-mean Gaussian noise on IR and UD of the noise runs (env ``sensor_noise``).
 NOISE_LEVEL = 0.05
-#: Cell size (m) of the coverage measure (ground covered = visited cells x cell area).
-COVER_CELL = 0.10
-CONTROLLERS = ("paper", "ablation", "persistent")
+#: Controller variants of the arena table (parameter presets, :data:`presets.VARIANTS`).
+VARIANTS: tuple[str, ...] = tuple(presets.VARIANTS)
+#: Policy beyond the paper, run through run_episode.
+PERSISTENT = "persistent"
 
 
-# --------------------------------------------------------------------------- parameters
+# --------------------------------------------------------------------------- switching levels
 @dataclass
 class SwitchLevels:
     """Quasi-static switching points (readings in [0, 1]) of the preprocessing units.
@@ -76,7 +65,9 @@ class SwitchLevels:
     np4_off: float
 
 
-def _levels(params: ParameterSet, sensor: Sequence[str], out: str, thr: float, n: int = 2001):
+def _levels(
+    params: ParameterSet, sensor: Sequence[str], out: str, thr: float, n: int = 2001
+) -> tuple[float, float]:
     v = np.linspace(0.0, 1.0, n)
     cols = [SENSOR_NAMES.index(s) for s in sensor]
     c = SensorDrivenController(6, params=params, batch=n)
@@ -100,69 +91,75 @@ def _levels(params: ParameterSet, sensor: Sequence[str], out: str, thr: float, n
 
 def switch_levels(params: ParamsArg = None) -> SwitchLevels:
     """Sweep NP2, the NP3 input unit (L2) and NP4 (left side) with constant readings."""
-    ps = load_params(params)
+    ps = presets.paper(params)
     np2 = _levels(ps, ("IR_RP",), "NP2", 0.5)
     np3 = _levels(ps, ("IR_L2",), "NP3.L2", 0.5)
     np4 = _levels(ps, ("IR_FL", "IR_L1"), "NP4.o1", 0.0)
     return SwitchLevels(*np2, *np3, *np4)
 
 
-# --------------------------------------------------------------------------- switches
-SWITCH_SIGNALS = ("NP4.o1", "NP4.o2", "NP3", "NP3.L2", "NP3.R2")
-
-
-def count_switches(trace: Mapping[str, np.ndarray]) -> dict[str, int]:
-    """Switches of the preprocessing outputs in a trace (arrays over time).
-
-    NP4 outputs (tanh): sign changes; NP3 and its input units (sigmoid): crossings of 0.5.
-    ``"NP4"`` and ``"NP3"`` are the totals of the NP4 outputs and of the NP3 output.
-    """
-    out: dict[str, int] = {}
-    for k in SWITCH_SIGNALS:
-        x = np.asarray(trace[k], dtype=float)
-        thr = 0.0 if k.startswith("NP4") else 0.5
-        s = x > thr
-        out[k] = int(np.count_nonzero(s[1:] != s[:-1]))
-    out["NP4"] = out["NP4.o1"] + out["NP4.o2"]
-    out["NP3_total"] = out["NP3"] + out["NP3.L2"] + out["NP3.R2"]
-    return out
-
-
-# --------------------------------------------------------------------------- arena runs
+# --------------------------------------------------------------------------- one arena
 @dataclass
 class ArenaRun:
-    """One 120 s episode in one arena."""
+    """One episode in one arena (metrics of :mod:`amos_gym.rollout.metrics`)."""
 
     arena_seed: int
-    controller: str
+    variant: str  # a name of presets.VARIANTS, or "persistent"
     robot: str
     seconds: float
     sensor_noise: float
-    path_length: float  # m
-    collision_events: int
-    collision_steps: int
-    stuck_time: float  # s, counted by the env from the 20th second inside the 10 cm disc
-    net_displacement: float  # m, start to end
-    coverage: float  # m^2, area of the distinct COVER_CELL x COVER_CELL cells the trunk visited
-    distance_1s: float  # m, path of the trunk sampled once a second (no gait sway, no spinning)
-    switches: dict[str, int] = field(default_factory=dict)  # the driving preprocessing
-    shadow_switches: dict[str, int] = field(default_factory=dict)  # the other, same sensors
+    stuck_time: float  # s, metrics.stuck_time
+    ground_covered: float  # m^2, metrics.ground_covered (10 cm cells)
+    collision_events: int  # metrics.collision_events
+    path_length: float  # m, metrics.path_length (trunk sampled once a second)
+    distance: float  # m, metrics.distance (start to end)
+    switches: dict[str, int] = field(default_factory=dict)  # driving preprocessing (run_episode)
+    shadow_switches: dict[str, int] = field(default_factory=dict)  # other, same sensors
     turn_locks: int = 0  # persistent turns (PersistentTurnPolicy)
+    np4_held: float = math.nan  # of the steps after NP4 first switched on, those with it on
 
     @property
     def stuck(self) -> bool:
         return self.stuck_time > 0.0
 
 
+def np4_held(signals: dict[str, np.ndarray]) -> float:
+    """Fraction of the steps after NP4's first switch-on (either output > 0) on which an NP4
+    output is on; NaN if it never switched on. Near 1: NP4 locked on (the robot spins)."""
+    on = (np.asarray(signals["NP4.o1"]) > 0) | (np.asarray(signals["NP4.o2"]) > 0)
+    idx = np.flatnonzero(on)
+    return float(on[idx[0] :].mean()) if idx.size else math.nan
+
+
+def _from_trace(
+    tr: Trace, arena: int, variant: str, seconds: float, noise: float, **extra: Any
+) -> ArenaRun:
+    return ArenaRun(
+        arena_seed=int(arena),
+        variant=variant,
+        robot=tr.robot,
+        seconds=float(seconds),
+        sensor_noise=float(noise),
+        stuck_time=M.stuck_time(tr),
+        ground_covered=M.ground_covered(tr),
+        collision_events=int(M.collision_events(tr)),
+        path_length=M.path_length(tr),
+        distance=M.distance(tr),
+        **extra,
+    )
+
+
+def env_id(robot: str) -> str:
+    return f"Amos{robot.upper()}Obstacles-v0"
+
+
 def make_obstacle_env(
     robot: str = "wd06", seconds: float = EPISODE_SECONDS, sensor_noise: float = 0.0, **kw: Any
 ) -> gym.Env:
-    """The obstacle env with this experiment's stuck criterion (10 cm, 20 s)."""
-    kw.setdefault("stuck_radius", STUCK_RADIUS)
-    kw.setdefault("stuck_time", STUCK_TIME)
+    """The obstacle env (the one stuck definition, the env's defaults), ``seconds`` long."""
     return gym.make(
-        f"Amos{robot.upper()}Obstacles-v0",
-        max_episode_steps=round(seconds / DT),
+        env_id(robot),
+        max_episode_steps=round(seconds / CONTROL_DT),
         sensor_noise=sensor_noise,
         **kw,
     )
@@ -171,15 +168,24 @@ def make_obstacle_env(
 def make_policy(
     env: gym.Env, controller: str, params: ParamsArg = None, **kw: Any
 ) -> SensorDrivenPolicy:
-    """``"paper"``: Fig. 28 as published; ``"ablation"``: :func:`threshold_ablation`;
-    ``"persistent"``: :class:`PersistentTurnPolicy` on the paper's parameters."""
-    if controller == "paper":
-        return SensorDrivenPolicy.from_env(env, params=params)
-    if controller == "ablation":
-        return SensorDrivenPolicy.from_env(env, params=threshold_ablation(load_params(params)))
-    if controller == "persistent":
+    """A variant of :data:`VARIANTS` as a :class:`SensorDrivenPolicy`, or ``"persistent"``:
+    :class:`PersistentTurnPolicy` on the paper's parameters (``kw`` go to it)."""
+    if controller == PERSISTENT:
         return PersistentTurnPolicy.from_env(env, params=params, **kw)
-    raise ValueError(f"unknown controller {controller!r}; use one of {CONTROLLERS}")
+    return SensorDrivenPolicy.from_env(env, params=presets.variant(controller, params))
+
+
+def shadow_switches(tr: Trace, params: ParameterSet) -> dict[str, int]:
+    """Switches of a controller with ``params`` stepped on the sensor readings that the
+    trace's policy took in (from its second step on)."""
+    x = sensor_stream(tr)
+    c = SensorDrivenController(len(tr.leg_names), params=params)
+    sig: dict[str, list[float]] = {k: [] for k in SWITCH_SIGNALS}
+    for row in x:
+        c.step(row)
+        for k in SWITCH_SIGNALS:
+            sig[k].append(float(c.signal(k)[0]))
+    return count_switches({k: np.asarray(v) for k, v in sig.items()})
 
 
 def arena_run(
@@ -191,116 +197,100 @@ def arena_run(
     params: ParamsArg = None,
     shadow: bool = True,
     **policy_kw: Any,
-) -> ArenaRun:
-    """One episode in arena ``arena_seed`` (reset seed = arena seed).
+) -> tuple[ArenaRun, Trace]:
+    """One episode in arena ``arena_seed`` (reset seed = arena seed) through run_episode.
 
-    With ``shadow`` a second :class:`SensorDrivenController` (the ablation for the paper's
-    runs, the paper's for the ablation's) is stepped on the same sensor readings, and the
-    switches of both are counted.
+    With ``shadow`` the other preprocessing (the ablation for the paper's, NP4 bias and
+    persistent runs, the paper's for the ablation's) is stepped on the same sensor readings.
     """
     env = make_obstacle_env(robot, seconds, sensor_noise, arena_seed=int(arena_seed))
-    pol = make_policy(env, controller, params, **policy_kw)
-    obs, info = env.reset(seed=int(arena_seed))
-    u = env.unwrapped
-    x0 = np.array([info["x_position"], info["y_position"]])
-    ps = load_params(params)
-    other = ps if controller == "ablation" else threshold_ablation(ps)
-    sh = SensorDrivenController(u.robot.n_legs, params=other) if shadow else None
-    tr = {k: [] for k in SWITCH_SIGNALS}
-    ts = {k: [] for k in SWITCH_SIGNALS}
-    n = round(seconds / DT)
-    cells: set[tuple[int, int]] = set()
-    xy = [tuple(x0)]
-    for _ in range(n):
-        cells.add(
-            (
-                math.floor(info["x_position"] / COVER_CELL),
-                math.floor(info["y_position"] / COVER_CELL),
-            )
-        )
-        if sh is not None:
-            sh.step(pol.sensors(obs[None]))
-            for k in SWITCH_SIGNALS:
-                ts[k].append(float(sh.signal(k)[0]))
-        a, _ = pol.predict(obs)
-        for k in SWITCH_SIGNALS:
-            tr[k].append(float(pol.controller.signal(k)[0]))
-        obs, _, term, trunc, info = env.step(a)
-        xy.append((info["x_position"], info["y_position"]))
-        if term or trunc:
-            break
-    env.close()
-    x1 = np.array([info["x_position"], info["y_position"]])
-    xs = np.asarray(xy)[:: round(1.0 / DT)]
-    dist_1s = float(np.hypot(*np.diff(xs, axis=0).T).sum()) if len(xs) > 1 else 0.0
-    return ArenaRun(
-        arena_seed=int(arena_seed),
-        controller=controller,
-        robot=u.robot.name,
-        seconds=float(seconds),
-        sensor_noise=float(sensor_noise),
-        path_length=float(info["path_length"]),
-        collision_events=int(info["collision_events"]),
-        collision_steps=int(info["collisions"]),
-        stuck_time=float(info["stuck_time"]),
-        net_displacement=float(np.hypot(*(x1 - x0))),
-        coverage=len(cells) * COVER_CELL**2,
-        distance_1s=dist_1s,
-        switches=count_switches(tr),
-        shadow_switches=count_switches(ts) if sh is not None else {},
+    try:
+        pol = make_policy(env, controller, params, **policy_kw)
+        tr = run_episode(env, pol, int(arena_seed))
+    finally:
+        env.close()
+    other = presets.paper(params) if controller == "ablation" else presets.ablation(params)
+    run = _from_trace(
+        tr,
+        arena_seed,
+        controller,
+        seconds,
+        sensor_noise,
+        switches=count_switches(tr.signals),
+        shadow_switches=shadow_switches(tr, other) if shadow else {},
         turn_locks=int(getattr(pol, "locks", 0)),
+        np4_held=np4_held(tr.signals),
     )
+    return run, tr
 
 
-def obstacle_table(
-    controllers: Iterable[str] = ("paper", "ablation"),
+# --------------------------------------------------------------------------- many arenas
+def arena_table(
+    variants: Iterable[str] = VARIANTS,
     seeds: Iterable[int] = ARENA_SEEDS,
-    **kw: Any,
+    robot: str = "wd06",
+    seconds: float = EPISODE_SECONDS,
+    sensor_noise: float = 0.0,
+    params: ParamsArg = None,
 ) -> list[ArenaRun]:
-    """:func:`arena_run` for every controller and arena."""
-    seeds = tuple(seeds)
-    return [arena_run(s, c, **kw) for c in controllers for s in seeds]
+    """Every variant in every arena, stepped together per arena by
+    :func:`amos_gym.rollout.evaluate` (the same numbers as :func:`arena_run`)."""
+    variants = tuple(variants)
+    population = [presets.variant(v, params) for v in variants]
+    runs: dict[tuple[str, int], ArenaRun] = {}
+    for seed in seeds:
+        task = Task(
+            env_id(robot),
+            seconds,
+            objective="stuck_time",
+            env_kwargs={"arena_seed": int(seed), "sensor_noise": float(sensor_noise)},
+        )
+        ev = evaluate(task, population, [int(seed)], keep_traces=True)
+        assert ev.traces is not None
+        for v, traces in zip(variants, ev.traces, strict=True):
+            runs[(v, int(seed))] = _from_trace(traces[0], seed, v, seconds, sensor_noise)
+    return [runs[(v, int(s))] for v in variants for s in seeds]
 
 
 @dataclass
 class ObstacleSummary:
-    controller: str
+    """Totals of the runs of one (robot, variant, noise) over its arenas."""
+
+    variant: str
     robot: str
     sensor_noise: float
     arenas: int
     stuck_arenas: int
     stuck_time: float  # s, summed
-    path_length: float  # m, summed
-    coverage: float  # m^2, summed
-    distance_1s: float  # m, summed
+    ground_covered: float  # m^2, summed
     collision_events: int  # summed
-    np4_switches: int  # summed, driving preprocessing
-    np3_switches: int
-    shadow_np4_switches: int
-    shadow_np3_switches: int
+    path_length: float  # m, summed
+    np4_switches: int = 0  # summed, driving preprocessing (run_episode runs only)
+    np3_switches: int = 0
+    shadow_np4_switches: int = 0
+    shadow_np3_switches: int = 0
 
 
 def summarise(runs: Sequence[ArenaRun]) -> list[ObstacleSummary]:
-    """Totals over the arenas, one row per (robot, controller, noise)."""
+    """Totals over the arenas, one row per (robot, variant, noise), in first-seen order."""
     keys: list[tuple[str, str, float]] = []
     for r in runs:
-        if (r.robot, r.controller, r.sensor_noise) not in keys:
-            keys.append((r.robot, r.controller, r.sensor_noise))
+        if (r.robot, r.variant, r.sensor_noise) not in keys:
+            keys.append((r.robot, r.variant, r.sensor_noise))
     out = []
-    for rb, c, nz in keys:
-        rs = [r for r in runs if (r.robot, r.controller, r.sensor_noise) == (rb, c, nz)]
+    for rb, v, nz in keys:
+        rs = [r for r in runs if (r.robot, r.variant, r.sensor_noise) == (rb, v, nz)]
         out.append(
             ObstacleSummary(
-                controller=c,
+                variant=v,
                 robot=rb,
                 sensor_noise=nz,
                 arenas=len(rs),
                 stuck_arenas=sum(r.stuck for r in rs),
                 stuck_time=sum(r.stuck_time for r in rs),
-                path_length=sum(r.path_length for r in rs),
-                coverage=sum(r.coverage for r in rs),
-                distance_1s=sum(r.distance_1s for r in rs),
+                ground_covered=sum(r.ground_covered for r in rs),
                 collision_events=sum(r.collision_events for r in rs),
+                path_length=sum(r.path_length for r in rs),
                 np4_switches=sum(r.switches.get("NP4", 0) for r in rs),
                 np3_switches=sum(r.switches.get("NP3", 0) for r in rs),
                 shadow_np4_switches=sum(r.shadow_switches.get("NP4", 0) for r in rs),
@@ -308,254 +298,3 @@ def summarise(runs: Sequence[ArenaRun]) -> list[ObstacleSummary]:
             )
         )
     return out
-
-
-# --------------------------------------------------------------------------- scenes
-class Scene:
-    """A scripted scene: an empty arena in which obstacles are placed relative to the robot
-    (the obstacle env's ``clear_obstacles`` / ``place_obstacle``, robot heading frame:
-    x forward, y left, yaw relative to the heading)."""
-
-    def __init__(self, env: gym.Env) -> None:
-        self.u = env.unwrapped
-
-    def clear(self) -> np.ndarray:
-        return self.u.clear_obstacles()
-
-    def robot_pose(self) -> tuple[float, float, float]:
-        return self.u.robot_pose()
-
-    def place(self, kind: str, x: float, y: float, yaw: float = 0.0) -> np.ndarray:
-        """Put one pool body of ``kind`` at (x, y, yaw) in the robot's heading frame."""
-        return self.u.place_obstacle(kind, x, y, yaw, frame="robot")
-
-
-#: The Fig. 23-25 scenes: obstacles (kind, x, y, yaw) in the robot frame, placed at ``t_place``.
-SCENES: dict[str, dict[str, Any]] = {
-    # Fig. 23: a wall along the left side, beside the left middle leg (IR_L2 ~ 1) -> FDiR.
-    "side": {"obstacles": [("WALL", 0.0, 0.16, 0.0)], "figure": "Fig. 23"},
-    # Fig. 24: a small box at the front left (IR_L1, IR_FL) -> spot turn to the right.
-    "front_left": {"obstacles": [("BOX_S", 0.27, 0.19, 0.0)], "figure": "Fig. 24"},
-    # Fig. 25: a wall put in front of the robot ("the obstacles were placed in front", photo 2),
-    # 24 cm ahead of the trunk centre and 5 deg off square: both sides (FL + L1, FR + R1) cross
-    # NP4's switch-on level on the same step -> backward walking, then a spot turn.
-    "head_on": {
-        "obstacles": [("WALL", 0.24, 0.0, math.pi / 2 + math.radians(5.0))],
-        "figure": "Fig. 25",
-    },
-}
-
-
-@dataclass
-class SceneResult:
-    scene: str
-    robot: str
-    t_place: float
-    window: tuple[float, float]  # s, the reaction window analysed
-    signals: dict[str, list[float]]  # per step: preprocessing, I1..I5, motions
-    summary: dict[str, float]
-
-
-def scene_trial(
-    scene: str,
-    robot: str = "wd06",
-    t_place: float = 2.0,
-    seconds: float = 10.0,
-    seed: int = 0,
-    params: ParamsArg = None,
-    sensor_noise: float = 0.0,
-) -> SceneResult:
-    """Walk forward in an empty scene, place the obstacles of ``SCENES[scene]`` at ``t_place``,
-    and record the preprocessing (NP3, NP4, I1..I5) and the motion (heading-frame velocities,
-    yaw rate).
-
-    Summary entries (means over the steps where the reaction is active):
-
-    - ``side``: steps with o_NP3 < 0.5; mean I2, I3, forward and lateral velocity (cm/s; lateral
-      + = left) and yaw rate (deg/s) over them.
-    - ``front_left``: steps with o1_NP4 > 0 > o2_NP4 (I5 = 1, I4 = -1); mean yaw rate over them.
-    - ``head_on``: steps with both NP4 outputs > 0 (I4 = I5 = 1, backward) and the mean forward
-      velocity over them; then the steps with exactly one positive and the yaw rate.
-    """
-    if scene not in SCENES:
-        raise ValueError(f"unknown scene {scene!r}; use one of {tuple(SCENES)}")
-    env = make_obstacle_env(robot, seconds + 1.0, sensor_noise, arena_seed=0)
-    pol = SensorDrivenPolicy.from_env(env, params=params)
-    obs, info = env.reset(seed=seed)
-    sc = Scene(env)
-    obs = sc.clear()
-    keys = ("NP3", "NP3.L2", "NP3.R2", "NP4.I1", "NP4.I2", "NP4.o1", "NP4.o2")
-    ins = ("I1", "I2", "I3", "I4", "I5")
-    sig: dict[str, list[float]] = {k: [] for k in (*keys, *ins)}
-    for k in ("IR_L2", "IR_R2", "IR_FL", "IR_L1", "IR_FR", "IR_R1"):
-        sig[k] = []
-    for k in ("forward_velocity", "lateral_velocity", "yaw_rate", "t"):
-        sig[k] = []
-    n, k_place = round(seconds / DT), round(t_place / DT)
-    s_idx = [SENSOR_NAMES.index(k) for k in ("IR_L2", "IR_R2", "IR_FL", "IR_L1", "IR_FR", "IR_R1")]
-    for k in range(n):
-        if k == k_place:
-            for kind, x, y, yaw in SCENES[scene]["obstacles"]:
-                obs = sc.place(kind, x, y, yaw)
-        a, _ = pol.predict(obs)
-        pp = pol.controller.preprocessing()
-        sens = pol.sensors(obs[None])[0]
-        for key in (*keys, *ins):
-            sig[key].append(float(pp[key][0]))
-        for key, j in zip(
-            ("IR_L2", "IR_R2", "IR_FL", "IR_L1", "IR_FR", "IR_R1"), s_idx, strict=True
-        ):
-            sig[key].append(float(sens[j]))
-        obs, _, term, trunc, info = env.step(a)
-        sig["forward_velocity"].append(100.0 * info["forward_velocity"])
-        sig["lateral_velocity"].append(100.0 * info["lateral_velocity"])
-        sig["yaw_rate"].append(math.degrees(info["yaw_rate"]))
-        sig["t"].append((k + 1) * DT)
-        if term or trunc:
-            break
-    env.close()
-    arr = {k: np.asarray(v) for k, v in sig.items()}
-    after = np.arange(len(arr["t"])) >= k_place
-    summ: dict[str, float] = {}
-
-    def mean_over(mask: np.ndarray, key: str) -> float:
-        return float(arr[key][mask].mean()) if mask.any() else math.nan
-
-    # the motion lags the preprocessing by a few network steps; shift the masks by 3 steps
-    lag = 3
-
-    def lagged(mask: np.ndarray) -> np.ndarray:
-        m = np.zeros_like(mask)
-        m[lag:] = mask[:-lag]
-        return m
-
-    o1, o2 = arr["NP4.o1"], arr["NP4.o2"]
-    if scene == "side":
-        act = after & (arr["NP3"] < 0.5) & (o1 < 0) & (o2 < 0)
-        summ["steps"] = float(act.sum())
-        summ["I2"] = mean_over(act, "I2")
-        summ["I3"] = mean_over(act, "I3")
-        summ["IR_L2"] = mean_over(act, "IR_L2")
-        m = lagged(act)
-        for key in ("forward_velocity", "lateral_velocity", "yaw_rate"):
-            summ[key] = mean_over(m, key)
-        summ["returned_forward"] = float(bool(act.any()) and arr["NP3"][-1] > 0.5)
-        w = (float(arr["t"][act][0]), float(arr["t"][act][-1])) if act.any() else (t_place, t_place)
-    elif scene == "front_left":
-        act = after & (o1 > 0) & (o2 < 0)
-        summ["steps"] = float(act.sum())
-        summ["I4"] = mean_over(act, "I4")
-        summ["I5"] = mean_over(act, "I5")
-        m = lagged(act)
-        for key in ("forward_velocity", "lateral_velocity", "yaw_rate"):
-            summ[key] = mean_over(m, key)
-        w = (float(arr["t"][act][0]), float(arr["t"][act][-1])) if act.any() else (t_place, t_place)
-    else:
-        both = after & (o1 > 0) & (o2 > 0)
-        one = after & ((o1 > 0) != (o2 > 0))
-        first_both = int(np.argmax(both)) if both.any() else -1
-        turn = one & (np.arange(len(one)) > first_both) if first_both >= 0 else one
-        summ["backward_steps"] = float(both.sum())
-        summ["turn_steps"] = float(turn.sum())
-        summ["I4_backward"] = mean_over(both, "I4")
-        summ["I5_backward"] = mean_over(both, "I5")
-        summ["forward_velocity_backward"] = mean_over(lagged(both), "forward_velocity")
-        summ["yaw_rate_turn"] = mean_over(lagged(turn), "yaw_rate")
-        summ["turn_right"] = float(bool(turn.any()) and (o1[turn] > 0).mean() > 0.5)
-        act = both | turn
-        w = (float(arr["t"][act][0]), float(arr["t"][act][-1])) if act.any() else (t_place, t_place)
-    return SceneResult(
-        scene=scene,
-        robot=robot,
-        t_place=t_place,
-        window=w,
-        signals={k: [float(x) for x in v] for k, v in sig.items()},
-        summary=summ,
-    )
-
-
-def as_dicts(rows: Sequence[Any]) -> list[dict]:
-    return [asdict(r) for r in rows]
-
-
-# --------------------------------------------------------------------------- the gap trap
-#: Two large boxes ahead with a 26 cm gap between them (the robot is 30 cm wide): the
-#: ping-pong trap. NP4 turns towards one box, then the other, and the robot stays in place.
-GAP_LAYOUT: tuple[tuple[str, float, float, float], ...] = (
-    ("BOX_L", 0.45, 0.28, 0.0),
-    ("BOX_L", 0.45, -0.28, 0.0),
-)
-
-
-@dataclass
-class GapResult:
-    controller: str
-    min_turn_deg: float
-    seconds: float
-    path_length: float  # m
-    longest_still: float  # s, longest stay inside a STUCK_RADIUS disc
-    net_displacement: float  # m
-    collision_events: int
-    np4_switches: int
-    turn_locks: int
-
-
-def longest_still(xy: np.ndarray, radius: float = STUCK_RADIUS, dt: float = DT) -> float:
-    """Longest time (s) the trunk stays within ``radius`` of an anchor point, with the env's
-    anchor rule (the anchor moves to the trunk whenever it leaves the disc)."""
-    best = cur = 0
-    anchor = xy[0]
-    for p in xy:
-        if math.hypot(p[0] - anchor[0], p[1] - anchor[1]) > radius:
-            anchor, cur = p, 0
-        else:
-            cur += 1
-            best = max(best, cur)
-    return best * dt
-
-
-def gap_trial(
-    controller: str = "paper",
-    seconds: float = 40.0,
-    min_turn_deg: float = PERSIST_DEG,
-    layout: Sequence[tuple[str, float, float, float]] = GAP_LAYOUT,
-    robot: str = "wd06",
-    seed: int = 0,
-    sensor_noise: float = 0.0,
-) -> GapResult:
-    """The robot starts facing the gap of ``layout`` (obstacles in its frame) and walks for
-    ``seconds``; the ping-pong trap of the paper's NP4 and the fix of
-    :class:`PersistentTurnPolicy`."""
-    env = make_obstacle_env(robot, seconds + 1.0, sensor_noise, arena_seed=0)
-    kw = {"min_turn_deg": min_turn_deg} if controller == "persistent" else {}
-    pol = make_policy(env, controller, **kw)
-    obs, info = env.reset(seed=seed)
-    sc = Scene(env)
-    obs = sc.clear()
-    for ob in layout:
-        obs = sc.place(*ob)
-    xy, o1, o2 = [], [], []
-    for _ in range(round(seconds / DT)):
-        a, _ = pol.predict(obs)
-        o1.append(float(pol.controller.signal("NP4.o1")[0]))
-        o2.append(float(pol.controller.signal("NP4.o2")[0]))
-        obs, _, term, trunc, info = env.step(a)
-        xy.append((info["x_position"], info["y_position"]))
-        if term or trunc:
-            break
-    env.close()
-    xy_a = np.asarray(xy)
-    sw = count_switches(
-        {"NP4.o1": o1, "NP4.o2": o2, "NP3": [1.0], "NP3.L2": [0.0], "NP3.R2": [0.0]}
-    )
-    return GapResult(
-        controller=controller,
-        min_turn_deg=float(min_turn_deg) if controller == "persistent" else math.nan,
-        seconds=float(seconds),
-        path_length=float(info["path_length"]),
-        longest_still=longest_still(xy_a),
-        net_displacement=float(np.hypot(*(xy_a[-1] - xy_a[0]))),
-        collision_events=int(info["collision_events"]),
-        np4_switches=sw["NP4"],
-        turn_locks=int(getattr(pol, "locks", 0)),
-    )

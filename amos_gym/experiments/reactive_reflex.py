@@ -5,28 +5,46 @@ the protective posture (front TC fully forward, the other TC fully backward, eve
 maximum: +-1 in normalised joint units, within :data:`POSTURE_TOL` = 10 % of the range) within
 1 s, holds it while upside down and walks on once turned back. The delay chain UD -> NP1 -> I1
 -> motor neurons is counted in network steps, and the joints' peak speed during the transition
-gives the servo's share.
+gives the servo's share. The episode runs through :func:`amos_gym.rollout.run_episode`; the
+measurement (:func:`reflex_result`) is a function of its Trace.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
+from amos_gym.contract import CONTROL_DT
 from amos_gym.control import SensorDrivenPolicy
 from amos_gym.control.policies import ParamsArg
-from amos_gym.experiments import reactive_obstacles as ro
+from amos_gym.experiments.signals import first
 from amos_gym.robots import get_robot
+from amos_gym.rollout import Trace, run_episode
+from amos_gym.rollout import metrics as M
 
-DT = ro.DT
 #: Posture tolerance: 10 % of the normalised joint range [-1, 1].
 POSTURE_TOL = 0.2
 #: Reflex latency limit (s) from the flip to the posture.
 REFLEX_LATENCY_LIMIT = 1.0
+#: Episode length (s) of a reflex trial (the env's flip and hold times are its defaults).
+REFLEX_SECONDS = 20.0
+#: Fig. 21's timing: turned over at step 280, back at step 420 (paper), as env kwargs.
+FIG21_STEPS = (280, 420)
+
+
+def fig21_timing(flip_step: int = FIG21_STEPS[0], unflip_step: int = FIG21_STEPS[1]) -> dict:
+    """Reflex env kwargs that turn the robot over at control step ``flip_step`` (0-based) and
+    back at ``unflip_step``: the env flips at the first step whose start time is >= the flip
+    time."""
+    if not 0 < flip_step < unflip_step:
+        raise ValueError(f"need 0 < flip_step < unflip_step, got {flip_step}, {unflip_step}")
+    t1 = (flip_step - 0.5) * CONTROL_DT
+    hold = (unflip_step - flip_step) * CONTROL_DT
+    return {"flip_time_range": (t1, t1), "hold_time_range": (hold, hold)}
 
 
 @dataclass
@@ -51,6 +69,7 @@ class ReflexResult:
     speed_before: float  # cm/s, mean forward velocity from 1 s to the flip
     speed_after: float  # cm/s, mean forward velocity from 2 s after the return to the end
     displacement_after: float  # m, forward displacement from the return to the end
+    trace: Trace | None = field(default=None, repr=False, compare=False)
 
     def passed(self) -> dict[str, bool]:
         return {
@@ -61,103 +80,92 @@ class ReflexResult:
         }
 
 
-def _first(mask: np.ndarray, start: int = 0) -> int:
-    idx = np.flatnonzero(mask[start:])
-    return int(idx[0]) + start if idx.size else -1
+def reflex_run(
+    robot: str = "wd06",
+    seed: int = 0,
+    seconds: float = REFLEX_SECONDS,
+    sensor_noise: float = 0.0,
+    params: ParamsArg = None,
+    **env_kw: Any,
+) -> Trace:
+    """``AmosWD0xReflex-v0`` with the sensor-driven policy, ``seconds`` long."""
+    spec = get_robot(robot)
+    env = gym.make(
+        f"Amos{spec.name.upper()}Reflex-v0",
+        max_episode_steps=round(seconds / CONTROL_DT),
+        sensor_noise=sensor_noise,
+        **env_kw,
+    )
+    try:
+        return run_episode(env, SensorDrivenPolicy.from_env(env, params=params), seed)
+    finally:
+        env.close()
+
+
+def reflex_result(tr: Trace, seed: int = 0, sensor_noise: float = 0.0) -> ReflexResult:
+    """Measure the reflex in a trace of :func:`reflex_run`."""
+    spec = get_robot(tr.robot)
+    dt, n = tr.dt, tr.steps
+    posture = spec.reflex_activation
+    q = np.asarray(tr.observations["joint_angles"])
+    q_err = np.abs(q - posture).max(axis=1)
+    act_err = np.abs(np.asarray(tr.actions) - posture).max(axis=1)
+    half = 0.5 * (np.asarray(spec.act_high) - np.asarray(spec.act_low))
+    qspeed = np.r_[0.0, (np.abs(np.diff(q, axis=0)) * half).max(axis=1) / dt]
+    flipped = np.asarray(tr.info["flipped"]) > 0.5
+    k_flip = first(flipped)  # the step whose pre-step script turned the robot over
+    if k_flip < 0:
+        raise RuntimeError("the robot was not turned over in this episode; lengthen it")
+    k_back = first(~flipped, k_flip)
+    if k_back < 0:
+        k_back = n
+    k_ud = k_flip + 1  # the observation of step k is taken in at step k + 1
+    held = q_err <= POSTURE_TOL
+    k_post = first(held[k_flip:k_back])
+    k_post = k_post + k_flip if k_post >= 0 else -1
+    upside = np.arange(k_flip, k_back)
+    after = np.arange(k_post, k_back) if k_post >= 0 else np.arange(0)
+    np1, i1 = np.asarray(tr.signals["NP1"]), np.asarray(tr.signals["I1"])
+    n1, c1, mo = first(np1 > 0.5, k_ud), first(i1 > 0.5, k_ud), first(act_err <= POSTURE_TOL, k_ud)
+    rel = first(np1 < 0.5, k_back + 1) if k_back < n else -1
+    fv, lv = np.asarray(tr.info["forward_velocity"]), np.asarray(tr.info["lateral_velocity"])
+    speed = np.hypot(fv, lv)  # |trunk displacement| / dt
+    disp = 0.0
+    if k_back < n:
+        dx, dy = tr.xy[-1] - tr.xy[k_back]
+        disp = float(math.hypot(dx, dy)) * (1.0 if fv[k_back:].mean() >= 0 else -1.0)
+    t_back = k_back * dt
+    return ReflexResult(
+        robot=tr.robot,
+        seed=int(seed),
+        sensor_noise=float(sensor_noise),
+        flip_time=k_flip * dt,
+        unflip_time=t_back,
+        latency=(k_post + 1 - k_flip) * dt if k_post >= 0 else math.inf,
+        chain_np1=n1 - k_ud + 1 if n1 >= 0 else -1,
+        chain_i1=c1 - k_ud + 1 if c1 >= 0 else -1,
+        chain_motor=mo - k_ud + 1 if mo >= 0 else -1,
+        hold_fraction=float(held[upside].mean()) if upside.size else math.nan,
+        hold_after_reached=float(held[after].mean()) if after.size else 0.0,
+        max_error_held=float(q_err[after].max()) if after.size else math.nan,
+        peak_joint_speed=float(qspeed[k_flip : max(k_post, k_flip) + 1].max()),
+        release_steps=rel - k_back if rel >= 0 else -1,
+        speed_upside=100.0 * float(speed[after].mean()) if after.size else math.nan,
+        speed_before=100.0 * M.mean_velocity(tr, 1.0, k_flip * dt)[0],
+        speed_after=100.0 * M.mean_velocity(tr, t_back + 2.0)[0],
+        displacement_after=disp,
+        trace=tr,
+    )
 
 
 def reflex_trial(
     robot: str = "wd06",
     seed: int = 0,
-    seconds: float = 20.0,
+    seconds: float = REFLEX_SECONDS,
     sensor_noise: float = 0.0,
     params: ParamsArg = None,
     **env_kw: Any,
 ) -> ReflexResult:
-    """Run ``AmosWD0xReflex-v0`` with the sensor-driven policy and measure the reflex."""
-    spec = get_robot(robot)
-    env = gym.make(
-        f"Amos{spec.name.upper()}Reflex-v0",
-        max_episode_steps=round(seconds / DT),
-        sensor_noise=sensor_noise,
-        **env_kw,
-    )
-    pol = SensorDrivenPolicy.from_env(env, params=params)
-    obs, info = env.reset(seed=seed)
-    u = env.unwrapped
-    sq, sud = u.observation_structure["joint_angles"], u.observation_structure["ud"]
-    posture = spec.reflex_activation
-    half = 0.5 * (np.asarray(spec.act_high) - np.asarray(spec.act_low))
-    rec: dict[str, list[float]] = {
-        k: []
-        for k in ("ud_obs", "np1", "i1", "act_err", "q_err", "flipped", "v", "speed", "x", "y")
-    }
-    q_prev = obs[sq].copy()
-    qspeed: list[float] = []
-    for _ in range(round(seconds / DT)):
-        rec["ud_obs"].append(float(obs[sud][0]))
-        a, _ = pol.predict(obs)
-        pp = pol.controller.preprocessing()
-        rec["np1"].append(float(pp["NP1"][0]))
-        rec["i1"].append(float(pp["I1"][0]))
-        rec["act_err"].append(float(np.max(np.abs(a - posture))))
-        obs, _, term, trunc, info = env.step(a)
-        q = obs[sq]
-        qspeed.append(float(np.max(np.abs(q - q_prev) * half)) / DT)
-        q_prev = q.copy()
-        rec["q_err"].append(float(np.max(np.abs(q - posture))))
-        rec["flipped"].append(float(info["flipped"]))
-        rec["v"].append(float(info["forward_velocity"]))
-        rec["speed"].append(float(math.hypot(info["x_velocity"], info["y_velocity"])))
-        rec["x"].append(float(info["x_position"]))
-        rec["y"].append(float(info["y_position"]))
-        if term or trunc:
-            break
-    env.close()
-    r = {k: np.asarray(v) for k, v in rec.items()}
-    flipped = r["flipped"] > 0.5
-    k_flip = _first(flipped)  # the step whose pre-step script turned the robot over
-    k_back = _first(~flipped, max(k_flip, 0))
-    if k_flip < 0:
-        raise RuntimeError("the robot was not turned over in this episode; lengthen it")
-    if k_back < 0:
-        k_back = len(flipped)
-    # the observation of step k is fed to the policy at step k + 1
-    k_ud = k_flip + 1
-    held = r["q_err"] <= POSTURE_TOL
-    k_post = _first(held[k_flip:k_back]) + k_flip if held[k_flip:k_back].any() else -1
-    latency = (k_post + 1 - k_flip) * DT if k_post >= 0 else math.inf
-    upside = np.arange(k_flip, k_back)
-    after = np.arange(k_post, k_back) if k_post >= 0 else np.arange(0)
-    n1 = _first(r["np1"] > 0.5, k_ud)
-    i1 = _first(r["i1"] > 0.5, k_ud)
-    mo = _first(r["act_err"] <= POSTURE_TOL, k_ud)
-    rel = _first(r["np1"] < 0.5, k_back + 1) if k_back < len(flipped) else -1
-    speeds = np.asarray(qspeed)
-    k1 = round(1.0 / DT)
-    k2 = min(k_back + round(2.0 / DT), len(flipped))
-    disp = 0.0
-    if k_back < len(flipped):
-        dx = r["x"][-1] - r["x"][k_back - 1]
-        dy = r["y"][-1] - r["y"][k_back - 1]
-        disp = float(math.hypot(dx, dy)) * (1.0 if r["v"][k_back:].mean() >= 0 else -1.0)
-    return ReflexResult(
-        robot=spec.name,
-        seed=int(seed),
-        sensor_noise=float(sensor_noise),
-        flip_time=k_flip * DT,
-        unflip_time=k_back * DT,
-        latency=latency,
-        chain_np1=n1 - k_ud + 1 if n1 >= 0 else -1,
-        chain_i1=i1 - k_ud + 1 if i1 >= 0 else -1,
-        chain_motor=mo - k_ud + 1 if mo >= 0 else -1,
-        hold_fraction=float(held[upside].mean()) if upside.size else math.nan,
-        hold_after_reached=float(held[after].mean()) if after.size else 0.0,
-        max_error_held=float(r["q_err"][after].max()) if after.size else math.nan,
-        peak_joint_speed=float(speeds[k_flip : max(k_post, k_flip) + 1].max()),
-        release_steps=rel - k_back if rel >= 0 else -1,
-        speed_upside=100.0 * float(r["speed"][after].mean()) if after.size else math.nan,
-        speed_before=100.0 * float(r["v"][k1:k_flip].mean()),
-        speed_after=100.0 * float(r["v"][k2:].mean()) if k2 < len(flipped) else math.nan,
-        displacement_after=disp,
-    )
+    """:func:`reflex_run` measured by :func:`reflex_result` (the trace is kept in ``.trace``)."""
+    tr = reflex_run(robot, seed, seconds, sensor_noise, params, **env_kw)
+    return reflex_result(tr, seed, sensor_noise)

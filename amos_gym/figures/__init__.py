@@ -3,8 +3,9 @@
 :mod:`amos_gym.figures.data` computes the data (NumPy only); :mod:`amos_gym.figures.neural`
 draws it with matplotlib. ``draw_all(out_dir)`` writes one PNG per figure.
 
-:mod:`amos_gym.figures.behaviour` (imported on its own; it runs the simulation) reproduces the
-behaviour figures (Figs. 12-16, 21-25) from MuJoCo runs; see ``notebooks/02_behaviours.ipynb``.
+:mod:`amos_gym.figures.behaviour` and :mod:`amos_gym.figures.plotting` (imported on their own)
+draw the behaviour figures (Figs. 11-16, 21-25) and the ``amos demo`` / ``amos run`` figures from
+the runs of :mod:`amos_gym.experiments`; see ``notebooks/02_behaviours.ipynb``.
 """
 
 from amos_gym.figures.data import (

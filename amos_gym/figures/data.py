@@ -2,7 +2,7 @@
 
 Every function here steps the implementation in :mod:`amos_gym.neural` and returns plain
 NumPy arrays and floats; :mod:`amos_gym.figures.neural` draws them. Time is in update steps
-of the 25 Hz network (:data:`RATE_HZ`).
+of the network, :data:`~amos_gym.contract.CONTROL_HZ` per second.
 """
 
 from __future__ import annotations
@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from amos_gym.contract import CONTROL_HZ
 from amos_gym.neural import (
     SENSOR_NAMES,
     CompiledNetwork,
@@ -26,7 +27,6 @@ from amos_gym.neural.np3_train import XNOR_X
 from amos_gym.neural.preprocessing import add_np1, add_np2, add_np4
 from amos_gym.neural.vrn import add_vrn
 
-RATE_HZ = 25.0  # update rate of every neuron (paper Sect. 3)
 SET_NAMES = tuple("ABCDEFGHIJK")  # the weight sets of Fig. 7
 SEGMENT = 50  # Fig. 7: the weights change every 50 time steps
 WEIGHTS = ("cpg.w11", "cpg.w22", "cpg.w12", "cpg.w21")
@@ -52,16 +52,19 @@ def _run_controller(
     return {k: np.array(v) for k, v in out.items()}
 
 
-def _dominant_frequency(x: np.ndarray, rate_hz: float = RATE_HZ, pad: int = 8192) -> float:
-    """Peak of the Hann-windowed, zero-padded amplitude spectrum, in Hz."""
+def dominant_frequency(x: np.ndarray, rate_hz: float = CONTROL_HZ, pad: int = 8192) -> float:
+    """Peak of the Hann-windowed, zero-padded amplitude spectrum, in Hz (0 for a flat or
+    too short signal). The project's one FFT frequency estimate."""
     x = np.asarray(x, float) - np.mean(x)
+    if len(x) < 8 or x.std() < 1e-3:
+        return 0.0
     spec = np.abs(np.fft.rfft(x * np.hanning(len(x)), n=pad))
     k = int(np.argmax(spec[1:])) + 1
     return float(k * rate_hz / pad)
 
 
 def amplitude_spectrum(
-    x: np.ndarray, rate_hz: float = RATE_HZ, pad: int = 4096
+    x: np.ndarray, rate_hz: float = CONTROL_HZ, pad: int = 4096
 ) -> tuple[np.ndarray, np.ndarray]:
     """(frequencies in Hz, Hann-windowed amplitude spectrum of the mean-free signal)."""
     x = np.asarray(x, float) - np.mean(x)
@@ -185,14 +188,14 @@ def fig07_data(segment: int = SEGMENT) -> FrequencySweep:
         h1=sweep["h1"],
         h2=sweep["h2"],
         sets=sets,
-        set_freq_hz=RATE_HZ / per_sets,
+        set_freq_hz=CONTROL_HZ / per_sets,
         set_period=per_sets,
         set_amplitude=np.abs(h1_sets).max(axis=0),
         spec_freq=f,
         set_spectra=spectra,
         sweep_spectrum=amplitude_spectrum(sweep["h1"])[1],
         o_np2=m,
-        mod_freq_hz=RATE_HZ / per_mod,
+        mod_freq_hz=CONTROL_HZ / per_mod,
     )
 
 
@@ -210,7 +213,7 @@ def cpg_outputs(steps: int = 640, skip: int = 0) -> dict[str, np.ndarray | float
         "h1": h1,
         "h2": h2,
         "period": per,
-        "freq_hz": RATE_HZ / per,
+        "freq_hz": CONTROL_HZ / per,
         "lead_rad": phase_lead(h2[100:], h1[100:]),
         "amplitude": float(np.abs(h1[100:]).max()),
     }
@@ -385,7 +388,7 @@ def key_numbers() -> dict[str, float]:
         "cpg_period_steps": float(cpg["period"]),
         "cpg_freq_hz": float(cpg["freq_hz"]),
         "h2_lead_rad": float(cpg["lead_rad"]),
-        "escape_freq_hz": float(RATE_HZ / per[1]),
+        "escape_freq_hz": float(CONTROL_HZ / per[1]),
         "escape_freq_ratio": float(per[0] / per[1]),
         "vrn_ratio_y0.3": vrn["vrn"],
         "tc_ratio_y0.3": vrn["tc"],

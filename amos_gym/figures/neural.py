@@ -16,6 +16,7 @@ from matplotlib import rc_context
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from amos_gym.contract import CONTROL_HZ
 from amos_gym.figures import data as D
 
 STYLE = {
@@ -38,7 +39,7 @@ STYLE = {
 }
 C1, C2 = "#1f4e9c", "#c0392b"  # H1-like and H2-like colours
 GREY = "0.45"
-TIME = "Time [steps] (25 Hz)"
+TIME = f"Time [steps] ({CONTROL_HZ:g} Hz)"
 
 
 @contextmanager
