@@ -6,7 +6,9 @@ machine, B = 64 candidates x 1 seed:
 
 - control steps per second of :func:`amos_gym.rollout.evaluate` with 1 and 2 threads;
 - the raw physics rate of the same steps: ``mj_step(nstep=frame_skip)`` from states recorded
-  during an evaluation, replayed with their controls on one core (``mj_setState`` included);
+  during an evaluation, replayed with their controls on one core (``mj_setState`` included),
+  once on a single ``MjData`` (it stays in the CPU caches) and once on 64 ``MjData`` in the
+  evaluation's order (the evaluation's own memory traffic);
 - a plain loop of ``env.step`` on one env (the paper's policy in the loop);
 - ``gym.make_vec(..., vectorization_mode="async")`` with 2 and 8 envs (random actions);
 - the batched vector env (``gym.make_vec``) with 8 and 64 envs on 2 threads (random actions).
@@ -21,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import platform
+import threading
 import time
 
 import gymnasium as gym
@@ -59,8 +62,10 @@ def evaluate_rate(task: Task, threads: int) -> float:
     return ev.env_steps / ev.wall_time
 
 
-def raw_rate(task: Task) -> float:
-    """Replay the physics of a recorded evaluation, one core."""
+def raw_rates(task: Task) -> tuple[float, float, float]:
+    """Replay the physics of a recorded evaluation on one core: (on one MjData, on the B rows'
+    own MjData in the evaluation's order, on two threads over those MjData). One MjData stays
+    in the CPU caches; B of them do not, as in the evaluation itself."""
     rows = Rows(task.scenario(), B, threads=2)
     values = np.stack([p.values for p in population(B)])
     policy = make_policy(task, rows, values, None)
@@ -78,13 +83,35 @@ def raw_rate(task: Task) -> float:
         obs, *_ = rows.step(idx, act)
         ctrls.extend(d.ctrl.copy() for d in rows.datas)
     rows.close()
-    m, d, n = rows.model, mujoco.MjData(rows.model), task.scenario().frame_skip
+    m, n = rows.model, task.scenario().frame_skip
+    out = []
+    for datas in ([mujoco.MjData(m)] * B, [mujoco.MjData(m) for _ in range(B)]):
+        t = time.perf_counter()
+        for i, (s, c) in enumerate(zip(states, ctrls, strict=True)):
+            d = datas[i % B]
+            mujoco.mj_setState(m, d, s, spec)
+            d.ctrl[:] = c
+            mujoco.mj_step(m, d, nstep=n)
+        out.append(len(states) / (time.perf_counter() - t))
+    # The physics ceiling of two threads: each replays half of the rows on their own MjData.
+    datas = [mujoco.MjData(m) for _ in range(B)]
+
+    def half(rows: range) -> None:
+        for i, (s, c) in enumerate(zip(states, ctrls, strict=True)):
+            if i % B in rows:
+                d = datas[i % B]
+                mujoco.mj_setState(m, d, s, spec)
+                d.ctrl[:] = c
+                mujoco.mj_step(m, d, nstep=n)
+
+    threads = [threading.Thread(target=half, args=(r,)) for r in (range(B // 2), range(B // 2, B))]
     t = time.perf_counter()
-    for s, c in zip(states, ctrls, strict=True):
-        mujoco.mj_setState(m, d, s, spec)
-        d.ctrl[:] = c
-        mujoco.mj_step(m, d, nstep=n)
-    return len(states) / (time.perf_counter() - t)
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    out.append(len(states) / (time.perf_counter() - t))
+    return out[0], out[1], out[2]
 
 
 def env_loop_rate(task: Task) -> float:
@@ -127,8 +154,11 @@ def vector_rate(task: Task, n: int, mode: str | None, steps: int = 100) -> float
 
 def measure(task: Task, repeats: int) -> dict[str, float]:
     """Every figure of one task (control steps per second)."""
+    raw = [raw_rates(task) for _ in range(repeats)]
     return {
-        "raw physics, 1 core": best(lambda: raw_rate(task), repeats),
+        "raw physics, 1 core, 1 MjData": max(r[0] for r in raw),
+        "raw physics, 1 core, 64 MjData": max(r[1] for r in raw),
+        "raw physics, 2 threads, 64 MjData": max(r[2] for r in raw),
         "evaluate, 1 thread": best(lambda: evaluate_rate(task, 1), repeats),
         "evaluate, 2 threads": best(lambda: evaluate_rate(task, 2), repeats),
         "env.step loop, 1 env": best(lambda: env_loop_rate(task), repeats),
@@ -187,13 +217,18 @@ def main() -> None:
         print(f"\n{name} ({task.env_id}, controller {task.controller!r})")
         for k, v in r.items():
             print(f"  {k:36s} {v:9.0f}")
-        raw = r["raw physics, 1 core"]
+        raw, raw_b = r["raw physics, 1 core, 1 MjData"], r["raw physics, 1 core, 64 MjData"]
         ev1, ev2 = r["evaluate, 1 thread"], r["evaluate, 2 threads"]
         vec8, async8 = r["AmosVectorEnv, 8 envs, 2 threads"], r["async vector env, 8 envs"]
+        raw2 = r["raw physics, 2 threads, 64 MjData"]
         checks = [
-            ("evaluate 2 threads / (2 x raw 1 core)", ev2 / (2 * raw), 0.8, ">="),
+            ("raw physics 2 threads / (2 x raw, 64 MjData)", raw2 / (2 * raw_b), 0.8, ">="),
+            ("evaluate 2 threads / raw physics 2 threads", ev2 / raw2, 0.8, ">="),
+            ("evaluate 2 threads / (2 x raw, 1 MjData)", ev2 / (2 * raw), 0.8, ">="),
+            ("evaluate 2 threads / (2 x raw, 64 MjData)", ev2 / (2 * raw_b), 0.8, ">="),
             ("evaluate 2 threads / env.step loop", ev2 / r["env.step loop, 1 env"], 2.0, ">="),
-            ("evaluate 1 thread cost / raw cost", raw / ev1, 1.15, "<="),
+            ("evaluate 1 thread cost / raw cost, 1 MjData", raw / ev1, 1.15, "<="),
+            ("evaluate 1 thread cost / raw cost, 64 MjData", raw_b / ev1, 1.15, "<="),
             ("AmosVectorEnv 8 / async 8", vec8 / async8, 2.0, ">="),
         ]
         for label, value, target, op in checks:
