@@ -241,16 +241,17 @@ class Rows:
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, Info]:
         """One control step of rows ``idx``: (obs, reward, terminated, truncated, info)."""
         idx = np.asarray(idx, dtype=np.intp)
+        sel = slice(None) if len(idx) == self.n else idx  # every row: views, not gathers
         sc, ix, ph = self.scenario, self.index, self.physics
         a = self.actuation.check(actions)
         target = self.delay.push(idx, self.actuation.targets(a))
-        x0, y0, yaw0 = self.xy[idx, 0], self.xy[idx, 1], self.yaw[idx]
+        x0, y0, yaw0 = self.xy[sel, 0].copy(), self.xy[sel, 1].copy(), self.yaw[sel].copy()
         sc.pre_step(self, idx)
         ph.step(idx, target)
-        self.steps[idx] += 1
+        self.steps[sel] += 1
 
         root = ph.root[idx]
-        diverged = ph.unstable[idx] | ~(ph.qvel2[idx] <= self._max_qvel2)
+        diverged = ph.unstable[sel] | ~(ph.qvel2[sel] <= self._max_qvel2)
         x, y, z = root[:, 0], root[:, 1], root[:, 2]
         yaw = quat_yaw(root[:, 3:7])
         dt = self.dt
@@ -258,9 +259,9 @@ class Rows:
         dyaw = (yaw - yaw0 + math.pi) % (2.0 * math.pi) - math.pi
         ym = yaw0 + 0.5 * dyaw
         c, s = np.cos(ym), np.sin(ym)
-        sd = ph.sensordata[idx]
+        sd = ph.sensordata[sel]
         ud = self.sensing.ud_true(sd)
-        v = self.sensing.read(sd, [self.rngs[r] for r in idx.tolist()], self.task_values[idx])
+        v = self.sensing.read(sd, [self.rngs[r] for r in idx.tolist()], self.task_values[sel])
         obs = self.sensing.observation(v)
         ctrl_cost = sc.ctrl_cost_weight * np.einsum("ij,ij->i", a, a)
         contact_cost = (
@@ -268,7 +269,7 @@ class Rows:
             if sc.contact_cost_weight
             else np.zeros(len(idx))
         )
-        fv = ph.force[idx] * ph.velocity[idx]
+        fv = ph.force[sel] * ph.velocity[sel]
         k: Info = {
             "x_position": x,
             "y_position": y,
@@ -287,21 +288,26 @@ class Rows:
             "reward_contact": -contact_cost,
             "diverged": diverged,
         }
-        ok = ~diverged  # a diverged row keeps its last pose
-        self.xy[idx[ok]] = root[ok, :2]
-        self.yaw[idx[ok]] = yaw[ok]
-        self.ud_true[idx] = ud
-        self.v[idx] = v
+        any_diverged = bool(diverged.any())
+        if any_diverged:  # a diverged row keeps its last pose
+            ok = ~diverged
+            self.xy[idx[ok]] = root[ok, :2]
+            self.yaw[idx[ok]] = yaw[ok]
+        else:
+            self.xy[sel] = root[:, :2]
+            self.yaw[sel] = yaw
+        self.ud_true[sel] = ud
+        self.v[sel] = v
         reward, terminated = sc.reward(self, idx, k, a)
         reward = reward - ctrl_cost - contact_cost
         if sc.terminate_when_upside_down:
             terminated = terminated | (ud > 0.75)
         k.update(sc.info(self, idx))
-        if diverged.any():  # keep the last finite observation; reward 0; truncate
+        if any_diverged:  # keep the last finite observation; reward 0; truncate
             obs = np.where(diverged[:, None], self.obs[idx], obs)
             reward = np.where(diverged, 0.0, reward)
             terminated = terminated & ~diverged
             for key in ("x_position", "y_position"):
                 k[key] = np.where(diverged, np.nan, k[key])
-        self.obs[idx] = obs
+        self.obs[sel] = obs
         return obs.copy(), reward, terminated, diverged.copy(), k
