@@ -9,14 +9,21 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from amos_gym.commands import _args as A
+
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--robot", default="wd06", help="wd06 or wd08")
-    p.add_argument("--arena", type=int, default=0, help="arena seed")
-    p.add_argument("--seconds", type=float, default=40.0)
+    p.formatter_class = argparse.ArgumentDefaultsHelpFormatter
+    p.add_argument(
+        "--robot", type=A.robot, default="wd06", help=f"robot: {', '.join(A.ROBOT_NAMES)}"
+    )
+    p.add_argument("--arena", type=A.nonnegative_int, default=0, help="arena seed (>= 0)")
+    p.add_argument("--seconds", type=A.seconds, default=40.0, help="simulated seconds")
     p.add_argument("--out", default="out/demo", help="output folder")
     p.add_argument("--params", help="JSON parameter file (amos-gym/params-v1)")
-    p.add_argument("--sensor-noise", type=float, default=0.0, help="IR and UD noise std")
+    p.add_argument(
+        "--sensor-noise", type=A.nonnegative_float, default=0.0, help="IR and UD noise std (>= 0)"
+    )
     p.add_argument("--no-video", action="store_true", help="skip the video")
 
 

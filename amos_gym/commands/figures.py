@@ -6,7 +6,8 @@ import argparse
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--out", default="out/figures", help="output folder (default: out/figures)")
+    p.formatter_class = argparse.ArgumentDefaultsHelpFormatter
+    p.add_argument("--out", default="out/figures", help="output folder")
 
 
 def run(args: argparse.Namespace) -> int:

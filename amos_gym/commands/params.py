@@ -35,6 +35,7 @@ def parameter_table(ps: ParameterSet | None = None) -> str:
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.formatter_class = argparse.ArgumentDefaultsHelpFormatter
     g = p.add_mutually_exclusive_group()
     g.add_argument("--markdown", action="store_true", help="print the markdown table (default)")
     g.add_argument("--json", metavar="FILE", help="write the default parameters as JSON")

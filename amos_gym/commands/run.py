@@ -8,16 +8,37 @@ from __future__ import annotations
 
 import argparse
 
+from amos_gym.commands import _args as A
+
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--robot", default="wd06", help="wd06 or wd08")
-    p.add_argument("--pattern", default="forward", help="pattern or comma-separated sequence")
-    p.add_argument("--seconds", type=float, default=20.0)
-    p.add_argument("--seed", type=int, default=0)
+    p.formatter_class = argparse.ArgumentDefaultsHelpFormatter
+    p.set_defaults(_parser=p)
+    p.add_argument(
+        "--robot", type=A.robot, default="wd06", help=f"robot: {', '.join(A.ROBOT_NAMES)}"
+    )
+    p.add_argument(
+        "--pattern",
+        type=A.patterns,
+        default="forward",
+        help="pattern or comma-separated sequence; valid patterns: " + ", ".join(A.PATTERN_NAMES),
+    )
+    p.add_argument(
+        "--seconds",
+        type=A.seconds,
+        default=20.0,
+        help="simulated seconds, shared equally by the patterns of a sequence",
+    )
+    p.add_argument("--seed", type=A.nonnegative_int, default=0, help="episode seed (>= 0)")
     p.add_argument("--params", help="JSON parameter file (amos-gym/params-v1)")
     p.add_argument("--video", help="write an MP4 video here")
     p.add_argument("--plot", help="write the joint-signal and gait figure (PNG) here")
-    p.add_argument("--leg", default="L1", help="leg whose joint signals are plotted")
+    p.add_argument(
+        "--leg",
+        type=A.leg,
+        default="L1",
+        help=f"leg whose joint signals are plotted; valid legs: {A.legs_help()}",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -30,10 +51,23 @@ def run(args: argparse.Namespace) -> int:
     from amos_gym.robots import get_robot
 
     spec = get_robot(args.robot)
+    legs = A.ROBOT_LEGS[spec.name]
+    if args.leg not in legs:
+        A.fail(
+            args,
+            f"argument --leg: {args.leg!r} is not a leg of {spec.name}; "
+            f"valid legs: {', '.join(legs)}",
+        )
     patterns = [s.strip() for s in args.pattern.split(",") if s.strip()]
     for name in patterns:
         pattern_inputs(name)  # validates, listing the valid names
     steps = round(args.seconds / CONTROL_DT)
+    if steps < len(patterns):
+        A.fail(
+            args,
+            f"argument --seconds: {args.seconds:g} s is under one control step "
+            f"({CONTROL_DT:g} s) per pattern of the sequence",
+        )
     cuts = [i * steps // len(patterns) for i in range(len(patterns) + 1)]
     segments = [(name, cuts[i + 1] - cuts[i]) for i, name in enumerate(patterns)]
     trace = pattern_run(spec.name, segments, seed=args.seed, params=args.params, video=args.video)

@@ -4,15 +4,26 @@ from __future__ import annotations
 
 import argparse
 
+from amos_gym.commands import _args as A
+
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--robot", default="wd06", help="wd06 or wd08")
+    p.formatter_class = argparse.ArgumentDefaultsHelpFormatter
+    p.add_argument(
+        "--robot", type=A.robot, default="wd06", help=f"robot: {', '.join(A.ROBOT_NAMES)}"
+    )
     p.add_argument("--params", help="JSON parameter file (amos-gym/params-v1)")
-    p.add_argument("--seconds", type=float, default=20.0, help="measured time per action")
-    p.add_argument("--settle", type=float, default=2.0, help="settling time per action")
+    p.add_argument(
+        "--seconds", type=A.seconds, default=20.0, help="measured simulated seconds per action"
+    )
+    p.add_argument(
+        "--settle", type=A.nonnegative_float, default=2.0, help="settling seconds per action (>= 0)"
+    )
     p.add_argument("--no-curves", action="store_true", help="leave out Fig. 15's curves")
     p.add_argument("--plane", metavar="PNG", help="also map the (I4, I5) plane (Fig. 11) here")
-    p.add_argument("--plane-grid", type=int, default=9, help="grid points per axis")
+    p.add_argument(
+        "--plane-grid", type=A.int_at_least(2), default=9, help="grid points per axis (>= 2)"
+    )
 
 
 def run(args: argparse.Namespace) -> int:
