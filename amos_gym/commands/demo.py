@@ -25,6 +25,35 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--sensor-noise", type=A.nonnegative_float, default=0.0, help="IR and UD noise std (>= 0)"
     )
     p.add_argument("--no-video", action="store_true", help="skip the video")
+    p.add_argument("--width", type=A.positive_int, default=320, help="video frame width")
+    p.add_argument("--height", type=A.positive_int, default=240, help="video frame height")
+    p.add_argument(
+        "--frame-every",
+        type=A.positive_int,
+        default=2,
+        help="write every N-th control step as a video frame (1: all 25 per second)",
+    )
+
+
+def _expected_seconds(env, steps: int, video, args: argparse.Namespace) -> float:
+    """A quick probe of this machine: one control step and, with a video, one frame."""
+    import time
+
+    import numpy as np
+
+    env.reset(seed=0)
+    t = time.perf_counter()
+    for _ in range(5):
+        env.step(np.zeros(env.action_space.shape))
+    per_step = (time.perf_counter() - t) / 5
+    per_frame = 0.0
+    if video is not None:
+        env.render()  # the first frame also creates the GL context
+        t = time.perf_counter()
+        for _ in range(3):
+            env.render()
+        per_frame = (time.perf_counter() - t) / 3
+    return steps * per_step + (steps / args.frame_every) * per_frame * 1.2 + 5.0
 
 
 def run(args: argparse.Namespace) -> int:
@@ -46,12 +75,23 @@ def run(args: argparse.Namespace) -> int:
         arena_seed=args.arena,
         sensor_noise=args.sensor_noise,
         render_mode=None if args.no_video else "rgb_array",
+        width=args.width,
+        height=args.height,
         max_episode_steps=steps,
     )
     try:
         policy = SensorDrivenPolicy.from_env(env, params=args.params)
         video = None if args.no_video else out / "demo.mp4"
-        trace = run_episode(env, policy, args.arena, steps, video=video, progress=True)
+        print(f"expected run time: about {_expected_seconds(env, steps, video, args):.0f} s")
+        trace = run_episode(
+            env,
+            policy,
+            args.arena,
+            steps,
+            video=video,
+            video_every=args.frame_every,
+            progress=True,
+        )
         footprints = env.unwrapped.arena.footprints()
     finally:
         env.close()

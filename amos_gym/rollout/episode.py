@@ -85,6 +85,7 @@ def run_episode(
     options: Mapping[str, Any] | None = None,
     observations: bool = True,
     video: str | Path | None = None,
+    video_every: int = 1,
     schedule: Sequence[tuple[int, str]] | None = None,
     progress: bool = False,
 ) -> Trace:
@@ -92,8 +93,9 @@ def run_episode(
 
     The episode ends when the env terminates or truncates, or after ``steps`` control steps.
     ``schedule`` switches the patterns of a locomotion policy (``[(step, pattern), ...]``, as in
-    Figs. 12-16); ``video`` writes every frame of ``env.render()`` (``render_mode="rgb_array"``)
-    to a file; ``observations`` records the observation groups; a policy whose controller has
+    Figs. 12-16); ``video`` writes the frames of ``env.render()`` (``render_mode="rgb_array"``)
+    to a file, every ``video_every``-th step (the frame rate scaled to match);
+    ``observations`` records the observation groups; a policy whose controller has
     ``preprocessing()`` (the sensor-driven one) has its NP1..NP4 and I1..I5 signals recorded.
     """
     obs, info = env.reset(seed=seed, options=dict(options) if options else None)
@@ -105,7 +107,7 @@ def run_episode(
         import imageio.v2 as imageio
 
         Path(video).parent.mkdir(parents=True, exist_ok=True)
-        fps = round(1.0 / env.unwrapped.dt)
+        fps = max(1, round(1.0 / env.unwrapped.dt / video_every))
         writer = imageio.get_writer(str(video), fps=fps, macro_block_size=8)
     it: Any = range(steps) if steps is not None else itertools.count()
     if progress:
@@ -126,7 +128,7 @@ def run_episode(
             if pre is not None:
                 for name, v in pre().items():
                     rec.signals.setdefault(name, []).append(float(v[0]))
-            if writer is not None:
+            if writer is not None and k % video_every == 0:
                 writer.append_data(env.render())
             if term or trunc:
                 rec.terminated, rec.truncated = bool(term), bool(trunc)
