@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from amos_gym.neural.graph import Network
-from amos_gym.neural.params import ParameterSet
+from amos_gym.neural.params import ParameterSet, read_json
 
 FORMAT = "amos-gym/best"
 FORMAT_VERSION = 1
@@ -56,23 +56,12 @@ def is_best_file(path: str | Path) -> bool:
 
 def load_best(source: str | Path) -> Best:
     """Read a ``best.json`` (a path or its text); ValueError names what is wrong."""
-    text = str(source)
-    if not text.lstrip().startswith("{"):
-        text = Path(source).read_text()
-    data = json.loads(text)
-    if data.get("format") != FORMAT:
-        raise ValueError(f"not an {FORMAT} file (format = {data.get('format')!r})")
+    data = read_json(source, FORMAT)
     if data.get("format_version") != FORMAT_VERSION:
         raise ValueError(
             f"{FORMAT} format_version {data.get('format_version')!r} is not supported "
             f"(this amos-gym reads {FORMAT_VERSION})"
         )
-    ps = ParameterSet()
-    unknown = [k for k in data["values"] if k not in ps]
-    if unknown:
-        raise ValueError(f"unknown parameter names in best file: {unknown}")
-    for k, v in data["values"].items():
-        ps[k] = v
-    ps.warn_out_of_bounds("best file")
+    ps = ParameterSet.from_named(data["values"], "best file")
     net = None if data.get("network") is None else Network.from_dict(data["network"])
     return Best(str(data["robot"]), ps, net, dict(data.get("meta") or {}))

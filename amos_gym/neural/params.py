@@ -56,6 +56,17 @@ NP3_WEIGHT_NAMES = (
 )  # fmt: skip
 
 
+def read_json(source: str | Path, fmt: str) -> dict:
+    """A JSON object of format ``fmt`` from a file path or the JSON text itself."""
+    text = str(source)
+    if not text.lstrip().startswith("{"):
+        text = Path(source).read_text()
+    data = json.loads(text)
+    if data.get("format") != fmt:
+        raise ValueError(f"not an {fmt} file (format = {data.get('format')!r})")
+    return data
+
+
 @lru_cache(maxsize=1)
 def default_parameters() -> tuple[Parameter, ...]:
     """The parameter table of the paper's controller (documented in docs/parameters.md)."""
@@ -237,22 +248,22 @@ class ParameterSet:
     @classmethod
     def from_json(cls, source: str | Path) -> ParameterSet:
         """Load named values from a JSON file path or string; unknown names are errors."""
-        text = str(source)
-        if not text.lstrip().startswith("{"):
-            text = Path(source).read_text()
-        data = json.loads(text)
-        if data.get("format") != FORMAT:
-            raise ValueError(f"not an {FORMAT} file (format = {data.get('format')!r})")
-        values = data.get("values")
+        values = read_json(source, FORMAT).get("values")
         if not isinstance(values, dict):
             raise ValueError("parameter file has no 'values' object")
+        return cls.from_named(values, "parameter file")
+
+    @classmethod
+    def from_named(cls, values: Mapping[str, float], where: str) -> ParameterSet:
+        """The defaults with ``values`` set; unknown names are errors, values outside the
+        bounds a warning (``where`` names the source in both)."""
         ps = cls()
         unknown = [k for k in values if k not in ps]
         if unknown:
-            raise ValueError(f"unknown parameter names in file: {unknown}")
+            raise ValueError(f"unknown parameter names in {where}: {unknown}")
         for k, v in values.items():
             ps[k] = v
-        ps.warn_out_of_bounds("parameter file")
+        ps.warn_out_of_bounds(where)
         return ps
 
     def out_of_bounds(self) -> list[str]:
