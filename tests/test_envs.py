@@ -429,3 +429,18 @@ def test_observation_bounds_are_finite_and_documented(env_id: str) -> None:
     )
     assert np.all(np.abs(space.low) <= 10.0) and np.all(np.abs(space.high) <= 10.0)
     env.close()
+
+
+@pytest.mark.parametrize("robot", ["wd06", "wd08"])
+def test_foot_contacts_read_well_inside_their_range_in_a_normal_gait(robot: str) -> None:
+    """Each foot reads its share of the robot's weight: a tripod / tetrapod stance reads far
+    from both ends of [0, 1], so a learner can normalise it."""
+    from amos_gym.control import LocomotionPolicy
+    from amos_gym.rollout import run_episode
+
+    env = gym.make(f"Amos{robot.upper()}-v0")
+    tr = run_episode(env, LocomotionPolicy(robot), 0, steps=250)
+    env.close()
+    fc = tr.foot_contacts[50:]
+    assert fc.max() < 0.9 and 0.05 < fc.mean() < 0.5
+    np.testing.assert_allclose(fc.sum(axis=1).mean(), 1.0, atol=0.25)  # the feet carry the robot

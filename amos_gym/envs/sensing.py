@@ -6,7 +6,8 @@ One code path for every env and every row of a batch (:class:`Sensing.read` take
 group               size        content
 ==================  ==========  ===================================================================
 ``joint_angles``    n_joints    ``(q - mid) / half`` of the action mapping, clipped to [-1, 1]
-``foot_contacts``   n_legs      touch force / (weight / half the legs), clipped to [0, 1]
+``foot_contacts``   n_legs      touch force / robot weight (the foot's share of the weight),
+                                clipped to [0, 1]
 ``ir``              7           IR FR, FL, R1, L1, R2, L2, RP: ``robot.ir_reading`` of the ray
                                 distance (0 = nothing in range), in [0, 1]
 ``ud``              1           UD = (1 - z_world . z_trunk) / 2, 0 upright, 1 upside down
@@ -63,7 +64,6 @@ class Sensing:
         m, r = model, index.robot
         self.robot = r
         self.sigma = float(sensor_noise)
-        nl = r.n_legs
 
         def adr(name: str) -> int:
             return int(m.sensor_adr[m.sensor(name).id])
@@ -71,7 +71,7 @@ class Sensing:
         mid = 0.5 * (np.asarray(r.act_high) + np.asarray(r.act_low))
         half = 0.5 * (np.asarray(r.act_high) - np.asarray(r.act_low))
         inv_half = 1.0 / np.where(half == 0, 1.0, half)
-        inv_load = 1.0 / max(index.weight * 2.0 / nl, 1e-9)
+        inv_weight = 1.0 / max(index.weight, 1e-9)
         zx, zy, zz = adr("env_xaxis"), adr("env_yaxis"), adr("env_zaxis")
         vel, gyro = adr("env_vel"), adr("env_gyro")
         lin, ang = LINEAR_VELOCITY_BOUND, ANGULAR_VELOCITY_BOUND
@@ -85,7 +85,7 @@ class Sensing:
                 -1,
                 1,
             ),
-            "foot_contacts": ([adr(f"contact_{leg.name}") for leg in r.legs], inv_load, 0.0, 0, 1),
+            "foot_contacts": ([adr(f"contact_{x.name}") for x in r.legs], inv_weight, 0.0, 0, 1),
             "ir": ([adr(f"IR_{x}") for x in r.ir_names], 1.0, 0.0, 0.0, 1.0),
             "ud": ([adr("trunk_zaxis") + 2], -0.5, 0.5, 0.0, 1.0),
             "orientation": ([zx + 2, zy + 2, zz + 2], -1.0, 0.0, -1.0, 1.0),

@@ -147,7 +147,7 @@ class AmosWalkEnv(AmosEnv):
     | group           | size      | content                                                       |
     |-----------------|-----------|---------------------------------------------------------------|
     | `joint_angles`  | 18 / 24   | angles normalised by the action mapping to [-1, 1], clipped   |
-    | `foot_contacts` | 6 / 8     | foot touch force / (robot weight / half the legs), in [0, 1]  |
+    | `foot_contacts` | 6 / 8     | foot touch force / robot weight (its share), in [0, 1]        |
     | `ir`            | 7         | IR FR, FL, R1, L1, R2, L2, RP in [0, 1] (0: nothing in range) |
     | `ud`            | 1         | upside-down signal UD in [0, 1] (0 upright, 1 upside down)    |
     | `orientation`   | 3         | gravity direction in the trunk frame (unit vector)            |

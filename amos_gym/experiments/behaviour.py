@@ -181,7 +181,7 @@ def segment_table(tr: Trace, settle: int = SETTLE_STEPS, leg: str = "L1") -> lis
         vx, vy = M.mean_velocity(tr, t0, t1)
         q = q_all[s2:e, 3 * i : 3 * i + 3]
         flat = q[:, 0].std() < 1e-3 or q[:, 1].std() < 1e-3
-        down = np.asarray(tr.foot_contacts)[s2:e] > M.CONTACT_ON
+        down = M.feet_down(tr)[s2:e]
         rows.append(
             {
                 "pattern": label,

@@ -28,7 +28,7 @@ from amos_gym.contract import CONTROL_HZ, IR_NAMES
 from amos_gym.experiments.behaviour import LABELS
 from amos_gym.experiments.signals import intervals, segments
 from amos_gym.rollout import Trace
-from amos_gym.rollout.metrics import CONTACT_ON
+from amos_gym.rollout.metrics import feet_down
 
 STEPS_AXIS = f"time (steps, {CONTROL_HZ:g} Hz)"
 
@@ -187,7 +187,7 @@ def plot_leg_and_gait(tr: Trace, leg: str = "L1", title: str = "") -> Figure:
         ax.legend(loc="upper right", fontsize=7, ncol=2)
         _shade(ax, tr, t, text=k == 0)
     ax = axes[3]
-    down = np.asarray(tr.foot_contacts) > CONTACT_ON
+    down = feet_down(tr)
     for j in range(len(tr.leg_names)):
         runs = intervals(down[:, j], 0.5)
         ax.broken_barh([(s, e - s) for s, e in runs], (j - 0.4, 0.8), color="0.45")

@@ -19,7 +19,9 @@ from amos_gym.envs.stuck import STUCK_RADIUS, STUCK_WINDOW, stuck_steps
 from amos_gym.robots import get_robot
 from amos_gym.rollout.trace import Trace
 
-#: Foot-contact observation above which a foot counts as down.
+#: A foot counts as down when it carries more than this share of the load it would carry if
+#: half the legs stood (the robot's weight / (n_legs / 2)): a force above
+#: ``CONTACT_ON * 2 / n_legs`` of the weight (1.7 % on WD06, 1.25 % on WD08).
 CONTACT_ON = 0.05
 #: True UD signal above which the robot has fallen over (see :func:`fell`).
 FALL_UD = 0.75
@@ -70,9 +72,15 @@ def yaw_rate(trace: Trace) -> float:
 
 
 # ------------------------------------------------------------------ gait
+def feet_down(trace: Trace) -> np.ndarray:
+    """Bool (T, n_legs): the feet that are down (see :data:`CONTACT_ON`)."""
+    fc = np.asarray(trace.foot_contacts)
+    return fc > CONTACT_ON * 2.0 / fc.shape[1]
+
+
 def _down(trace: Trace, start: float, stop: float | None) -> np.ndarray:
-    """Bool (steps of the window, n_legs): foot contact above :data:`CONTACT_ON`."""
-    return np.asarray(trace.foot_contacts)[_steps(trace, start, stop)] > CONTACT_ON
+    """Bool (steps of the window, n_legs): :func:`feet_down` in the window."""
+    return feet_down(trace)[_steps(trace, start, stop)]
 
 
 def stance_fractions(trace: Trace, start: float = 0.0, stop: float | None = None) -> np.ndarray:
