@@ -1,0 +1,47 @@
+"""The committed results documents hold what their commands measure: a cheap part of each is
+regenerated here and compared with the file (the behaviour table: tests/test_behaviour.py; the
+parameter table: tests/test_cli.py). ``-m slow`` checks more rows."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def test_reactive_results_reflex_row_is_measured() -> None:
+    from amos_gym.experiments.reactive_reflex import reflex_trial
+    from amos_gym.experiments.reactive_report import reflex_table
+
+    row = reflex_table([reflex_trial("wd06", seed=0)]).splitlines()[-1]
+    assert row in (REPO / "docs" / "reactive_results.md").read_text()
+
+
+def test_evolution_doc_paper_speed_row_is_measured() -> None:
+    from amos_gym.neural import ParameterSet
+    from amos_gym.rollout import Task, evaluate
+    from evolve.report import SPEED_SEEDS
+
+    ev = evaluate(Task("AmosWD06-v0", 10.0, "forward"), [ParameterSet()], SPEED_SEEDS)
+    v = 100 * ev.metrics["forward_velocity"][0]
+    cot = ev.metrics["cost_of_transport"][0].mean()
+    cell = f"| wd06 | paper | {v.mean():.2f} +- {v.std():.2f} | {cot:.2f} |"
+    assert cell in (REPO / "docs" / "evolution.md").read_text()
+
+
+@pytest.mark.slow
+def test_evolution_doc_obstacle_rows_are_measured() -> None:
+    """The hand-set rows of the obstacle table (the evolved ones need the runs' best.json)."""
+    from evolve.report import obstacles_section
+
+    text = (REPO / "docs" / "evolution.md").read_text()
+    lines = obstacles_section(REPO / "no-runs-here")
+    for line in lines:
+        if (
+            line.startswith("| paper")
+            or line.startswith("| np4")
+            or line.startswith("| memoryless")
+        ):
+            assert line in text
