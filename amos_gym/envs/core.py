@@ -127,7 +127,7 @@ class Scenario:
 _MODELS: dict[tuple, mujoco.MjModel] = {}
 
 
-def _shared_model(sc: Scenario, width: int, height: int) -> mujoco.MjModel:
+def shared_model(sc: Scenario, width: int = 640, height: int = 480) -> mujoco.MjModel:
     """The compiled scene of a scenario, compiled once per process: a task's bodies depend on its
     class only, and stepping never writes to the model."""
     key = (type(sc), str(sc.xml_path), sc.robot.name, width, height)
@@ -155,7 +155,7 @@ class Rows:
         self.n = int(n)
         self.robot = sc.robot
         if model is None:
-            model = _shared_model(sc, width, height)
+            model = shared_model(sc, width, height)
         self.model = model
         self.datas = datas if datas is not None else [mujoco.MjData(model) for _ in range(self.n)]
         self.index = SceneIndex.build(model, sc.robot, sc.drive_tail, sc.obstacle_geoms(model))

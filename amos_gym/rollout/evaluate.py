@@ -19,12 +19,11 @@ from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
-import mujoco
 import numpy as np
 from gymnasium.envs.registration import load_env_creator
 from gymnasium.utils import seeding
 
-from amos_gym.envs.core import Rows, Scenario
+from amos_gym.envs.core import Rows, Scenario, shared_model
 from amos_gym.envs.physics import default_threads
 from amos_gym.neural import Network, ParameterSet
 from amos_gym.neural.best import Best, load_best
@@ -92,7 +91,7 @@ class Task:
         sc = self.scenario()
         return steps_of(
             self.seconds,
-            mujoco.MjModel.from_xml_path(str(sc.xml_path)).opt.timestep * sc.frame_skip,
+            shared_model(sc).opt.timestep * sc.frame_skip,
         )
 
 
@@ -254,7 +253,6 @@ def _run(
                 rec[key][live, k] = inf[key]
         contacts[live, k] = rows.v[live, fc]
         length[live] = k + 1
-        cur = cur.copy()
         cur[live] = o
         ended = term | trunc
         if ended.any():
