@@ -19,6 +19,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "params": ("amos_gym.commands.params", "print the parameter table or write a JSON file"),
     "train-np3": ("amos_gym.commands.train_np3", "train the NP3 XNOR network by backpropagation"),
     "evolve": ("amos_gym.commands.evolve", "evolve controller weights or structure (configs/)"),
+    "bench": ("amos_gym.commands.bench", "the paper's controller vs evolution vs RL (configs/)"),
 }
 
 

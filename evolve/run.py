@@ -122,11 +122,15 @@ def make_strategy(
             "p_weight", "p_bias", "sigma", "max_hidden", "w_max")  # fmt: skip
     ens_cfg = ENS3Config(population=s["popsize"], **{k: s[k] for k in keys})
     frozen = cfg["search"]["frozen"]
+    from amos_gym.contract import motor_names
+
     return ENS3(
         net,
         ens_cfg,
         frozen=[frozen] if isinstance(frozen, str) else frozen,
         seed=seed,
+        # the controller reads the motor neurons: never delete them when the motor layer evolves
+        protected=[m for m in motor_names(get_robot(robot).n_legs) if m in net.neurons],
         params=ParameterSet().to_dict() if base is None else base.to_dict(),
     )
 

@@ -103,7 +103,7 @@ class AmosEnv(MujocoEnv, utils.EzPickle):
 
     def _initialize_simulation(self) -> tuple[mujoco.MjModel, mujoco.MjData]:
         model = build_model(
-            self.scenario.xml_path, self.scenario.edit_spec, self.width, self.height
+            self.scenario.xml_path, self.scenario.scene_edit, self.width, self.height
         )
         data = mujoco.MjData(model)
         self.rows = Rows(self.scenario, 1, model=model, datas=[data])

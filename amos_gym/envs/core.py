@@ -24,7 +24,7 @@ import numpy as np
 
 from amos_gym.envs.actuation import Actuation, ServoDelay
 from amos_gym.envs.physics import Physics
-from amos_gym.envs.scene import SceneIndex, build_model, quat_yaw, resolve_xml
+from amos_gym.envs.scene import SceneIndex, build_model, edit_physics, quat_yaw, resolve_xml
 from amos_gym.envs.sensing import Sensing
 from amos_gym.robots import RobotSpec, get_robot
 
@@ -36,6 +36,11 @@ class Scenario:
 
     Per-row state lives in arrays of length R allocated by :meth:`bind`; the hooks take the
     :class:`Rows` and the indices of the rows concerned.
+
+    ``floor_friction`` and ``trunk_mass_scale`` are physics variants of the compiled model
+    (:func:`amos_gym.envs.scene.edit_physics`; the defaults keep the model bit for bit). Every
+    compile of the scene (:func:`shared_model`, ``AmosEnv``) edits the spec through
+    :meth:`scene_edit`: the task's :meth:`edit_spec`, then the variants.
     """
 
     def __init__(
@@ -57,6 +62,8 @@ class Scenario:
         include_velocities: bool = True,
         terminate_when_upside_down: bool = True,
         max_qvel: float = 1000.0,
+        floor_friction: float | None = None,
+        trunk_mass_scale: float = 1.0,
     ) -> None:
         if int(frame_skip) < 1:
             raise ValueError(f"frame_skip must be >= 1, got {frame_skip}")
@@ -64,6 +71,9 @@ class Scenario:
             raise ValueError(f"servo_latency must be >= 0 control steps, got {servo_latency}")
         if not sensor_noise >= 0:
             raise ValueError(f"sensor_noise must be >= 0, got {sensor_noise}")
+        if floor_friction is not None:
+            floor_friction = _positive("floor_friction", floor_friction, " (or None)")
+        trunk_mass_scale = _positive("trunk_mass_scale", trunk_mass_scale)
         self.robot: RobotSpec = get_robot(robot)
         self.xml_path = resolve_xml(xml_file if xml_file is not None else self.robot.scene_xml)
         self.frame_skip = int(frame_skip)
@@ -83,8 +93,16 @@ class Scenario:
         }
         self.terminate_when_upside_down = bool(terminate_when_upside_down)
         self.max_qvel = float(max_qvel)
+        self.floor_friction: float | None = floor_friction
+        self.trunk_mass_scale: float = trunk_mass_scale
 
     # -- the scene ----------------------------------------------------------------------------
+    def scene_edit(self, spec: mujoco.MjSpec) -> None:
+        """The whole edit of the spec before compiling: the task's bodies, then the physics
+        variants."""
+        self.edit_spec(spec)
+        edit_physics(spec, self.robot, self.floor_friction, self.trunk_mass_scale)
+
     def edit_spec(self, spec: mujoco.MjSpec) -> None:
         """Add task bodies (mocap obstacles, a pursuer) before compiling."""
 
@@ -124,15 +142,34 @@ class Scenario:
         return {}
 
 
+def _positive(name: str, value: Any, alternative: str = "") -> float:
+    """``value`` as a float that is finite and > 0, else ``ValueError`` naming ``name``."""
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        x = math.nan
+    if not (math.isfinite(x) and x > 0):
+        raise ValueError(f"{name} must be a finite number > 0{alternative}, got {value!r}")
+    return x
+
+
 _MODELS: dict[tuple, mujoco.MjModel] = {}
 
 
 def shared_model(sc: Scenario, width: int = 640, height: int = 480) -> mujoco.MjModel:
     """The compiled scene of a scenario, compiled once per process: a task's bodies depend on its
-    class only, and stepping never writes to the model."""
-    key = (type(sc), str(sc.xml_path), sc.robot.name, width, height)
+    class only, the physics variants are in the key, and stepping never writes to the model."""
+    key = (
+        type(sc),
+        str(sc.xml_path),
+        sc.robot.name,
+        sc.floor_friction,
+        sc.trunk_mass_scale,
+        width,
+        height,
+    )
     if key not in _MODELS:
-        _MODELS[key] = build_model(sc.xml_path, sc.edit_spec, width, height)
+        _MODELS[key] = build_model(sc.xml_path, sc.scene_edit, width, height)
     return _MODELS[key]
 
 

@@ -3,9 +3,11 @@
 :func:`build_model` compiles a robot scene through ``MjSpec`` and adds what the envs read: a
 tracking camera, a frame site with axis, velocimeter and gyro sensors, and a touch sensor on a
 box site around each trunk part (the contact cost's force); a task adds its own bodies through
-its ``edit_spec``. :class:`SceneIndex` holds the addresses of the compiled model (root joint,
-leg joints and servos, the ``home`` start state, the robot / obstacle geom table). Both are
-shared by the single env and the batched rows (:mod:`amos_gym.envs.core`).
+its ``edit_spec``. :func:`edit_physics` applies the physics variants of a scenario (floor
+friction, trunk mass) to the spec before it compiles. :class:`SceneIndex` holds the addresses of
+the compiled model (root joint, leg joints and servos, the ``home`` start state, the robot /
+obstacle geom table). Both are shared by the single env and the batched rows
+(:mod:`amos_gym.envs.core`).
 """
 
 from __future__ import annotations
@@ -105,6 +107,79 @@ def add_env_sensors(spec: mujoco.MjSpec, root: Any) -> None:
         spec.add_sensor(
             name=f"env_touch_{body.name}", type=S.mjSENS_TOUCH, objtype=obj, objname=tsite.name
         )
+
+
+def foot_geoms(spec: mujoco.MjSpec, robot: RobotSpec) -> list[Any]:
+    """The foot collision geoms ``<leg>_foot`` of the robot files, in leg order."""
+    names = [f"{leg.name}_foot" for leg in robot.legs]
+    out = [spec.geom(n) for n in names]
+    missing = [n for n, g in zip(names, out, strict=True) if g is None]
+    if missing:
+        raise ValueError(f"the model has no foot geom(s) {', '.join(missing)}")
+    return out
+
+
+def floor_geoms(spec: mujoco.MjSpec) -> list[Any]:
+    """The floor: plane and height-field geoms of the world body itself."""
+    kinds = (mujoco.mjtGeom.mjGEOM_PLANE, mujoco.mjtGeom.mjGEOM_HFIELD)
+    out = [g for g in spec.worldbody.geoms if g.type in kinds]
+    if not out:
+        raise ValueError("the model has no floor (a plane or height field of the world body)")
+    return out
+
+
+def trunk_segments(spec: mujoco.MjSpec, robot: RobotSpec) -> list[Any]:
+    """The trunk segment bodies: the root and the bodies jointed to it other than through a leg
+    or tail joint (WD06: ``trunk`` and ``front``, over the backbone joint BJ; WD08: ``trunk``).
+    Legs (``<leg>_TC`` onwards) and the tail (``tail_*`` joints) are not trunk segments."""
+    legs = set(robot.joint_names)
+
+    def segment(body: Any) -> bool:
+        names = [j.name for j in body.joints]
+        return bool(names) and not any(n in legs or n.startswith("tail") for n in names)
+
+    root = find_root(spec)
+    out, stack = [], [root]
+    while stack:
+        body = stack.pop()
+        out.append(body)
+        stack.extend(reversed([b for b in body.bodies if segment(b)]))
+    return out
+
+
+def edit_physics(
+    spec: mujoco.MjSpec,
+    robot: RobotSpec,
+    floor_friction: float | None = None,
+    trunk_mass_scale: float = 1.0,
+) -> None:
+    """Apply a scenario's physics variants to the spec (in place); the defaults change nothing.
+
+    - ``floor_friction``: the sliding (first) friction component of every foot geom and of the
+      floor geom(s). The feet have ``priority="1"``, so their friction decides a foot-floor
+      contact; both sides get the value, so a foot-floor contact has exactly that coefficient
+      (the feet's contacts with obstacles too: the foot decides those as well).
+    - ``trunk_mass_scale``: the mass and the inertia of every trunk segment
+      (:func:`trunk_segments`) times the factor; the inertial frame stays.
+    """
+    if floor_friction is not None:
+        mu = float(floor_friction)
+        for g in (*foot_geoms(spec, robot), *floor_geoms(spec)):
+            f = np.asarray(g.friction, dtype=np.float64).copy()
+            f[0] = mu
+            g.friction = f
+    if trunk_mass_scale != 1.0:
+        k = float(trunk_mass_scale)
+        for body in trunk_segments(spec, robot):
+            if not body.explicitinertial:
+                raise ValueError(
+                    f"trunk_mass_scale needs an explicit <inertial> on body {body.name!r}"
+                )
+            body.mass = body.mass * k
+            body.inertia = np.asarray(body.inertia, dtype=np.float64) * k
+            full = np.asarray(body.fullinertia, dtype=np.float64)
+            if not np.isnan(full[0]):
+                body.fullinertia = full * k
 
 
 def build_model(

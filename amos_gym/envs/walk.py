@@ -71,10 +71,14 @@ class WalkScenario(Scenario):
         yaw_tracking_weight: float = 0.5,
         linear_sigma: float = 0.05,
         yaw_sigma: float = 0.35,
+        velocity_window: float = 1.0,
         include_command: bool = True,
         **kwargs: Any,
     ) -> None:
         super().__init__(robot=robot, **kwargs)
+        if not (math.isfinite(velocity_window) and velocity_window >= 0):
+            raise ValueError(f"velocity_window must be >= 0 s, got {velocity_window!r}")
+        self.velocity_window = float(velocity_window)
         self.random = isinstance(command, str) and command.lower() == "random"
         if self.random:
             self.command, self.command_name = COMMANDS["forward"], "forward"
@@ -91,11 +95,17 @@ class WalkScenario(Scenario):
         return {"command": (3, -COMMAND_BOUND, COMMAND_BOUND)} if self.include_command else {}
 
     def bind(self, rows: Rows) -> None:
+        # the last `window` per-step (vx, vy, yaw rate), and how many of them are filled
+        self.window = max(1, round(self.velocity_window / rows.dt))
+        self._vel = np.zeros((rows.n, self.window, 3))
+        self._filled = np.zeros(rows.n, dtype=np.int64)
         self.commands = [self.command] * rows.n
         self.names = [self.command_name] * rows.n
         self._cmd = np.tile(np.asarray(self.command, dtype=float), (rows.n, 1))
 
     def reset_row(self, rows: Rows, r: int, qpos, qvel, options) -> None:
+        self._vel[r] = 0.0
+        self._filled[r] = 0
         if self.random:
             name = RANDOM_COMMANDS[int(rows.rngs[r].integers(len(RANDOM_COMMANDS)))]
             self.names[r], self.commands[r] = name, COMMANDS[name]
@@ -112,9 +122,16 @@ class WalkScenario(Scenario):
 
     def reward(self, rows: Rows, idx: np.ndarray, k: Info, a: np.ndarray):
         cmd = self._cmd[idx]
-        ex = k["forward_velocity"] - cmd[:, 0]
-        ey = k["lateral_velocity"] - cmd[:, 1]
-        ew = k["yaw_rate"] - cmd[:, 2]
+        slot = self._filled[idx] % self.window
+        self._vel[idx, slot] = np.stack(
+            [k["forward_velocity"], k["lateral_velocity"], k["yaw_rate"]], axis=1
+        )
+        self._filled[idx] += 1
+        n = np.minimum(self._filled[idx], self.window)
+        v = self._vel[idx].sum(axis=1) / n[:, None]  # unfilled slots hold 0
+        ex = v[:, 0] - cmd[:, 0]
+        ey = v[:, 1] - cmd[:, 1]
+        ew = v[:, 2] - cmd[:, 2]
         r_lin = self.w_lin * np.exp(-(ex * ex + ey * ey) * self.inv_sig_lin2)
         r_yaw = self.w_yaw * np.exp(-(ew * ew) * self.inv_sig_yaw2)
         k["reward_linear"] = r_lin
@@ -162,9 +179,10 @@ class AmosWalkEnv(AmosEnv):
     ray that sees nothing reads ``max(N(0, sigma^2), 0)``.
 
     ## Rewards
-    ``reward = reward_linear + reward_yaw - ctrl_cost - contact_cost`` with, per control step,
-    v = (vx, vy) the trunk's displacement over the step / dt in its heading frame and
-    w the yaw change / dt:
+    ``reward = reward_linear + reward_yaw - ctrl_cost - contact_cost`` with v = (vx, vy) and w
+    the means over the last ``velocity_window`` seconds (25 control steps by default; fewer at
+    the start of an episode) of the trunk's per-step displacement / dt in its heading frame and
+    of its per-step yaw change / dt:
 
     - ``reward_linear = linear_tracking_weight * exp(-|v - v_cmd|^2 / linear_sigma^2)``
     - ``reward_yaw = yaw_tracking_weight * exp(-(w - w_cmd)^2 / yaw_sigma^2)``
@@ -172,6 +190,12 @@ class AmosWalkEnv(AmosEnv):
     - ``contact_cost = contact_cost_weight * F_trunk / (m g)``: F_trunk is the normal contact
       force on the trunk parts (``env_touch_*`` touch sensors that the env adds on box sites
       around the trunk's collision boxes), so a dragging belly costs and the feet do not
+
+    Why a window: within a control step a walking trunk lurches (the paper's forward gait:
+    per-step forward velocity 7.1 +- 13.8 cm/s), so a kernel on per-step velocities scored
+    standing still (return 183 over 10 s) above walking at the command (110). Over 1 s the
+    gait's oscillation averages out: walking forward scores 291, standing 183, marching on the
+    spot 166, walking backward 108 (``docs/benchmark.md``, the window sweep).
 
     Table 1 patterns map to (vx, vy, yaw_rate) by ``COMMANDS``: forward / backward
     +-``NOMINAL_SPEED`` = 0.06 m/s; turn_left / turn_right +-20 deg/s; marching and reflex stand
@@ -202,6 +226,7 @@ class AmosWalkEnv(AmosEnv):
     | `yaw_tracking_weight`        | 0.5         | weight of `reward_yaw`                         |
     | `linear_sigma`               | 0.05        | m/s, width of the linear tracking kernel       |
     | `yaw_sigma`                  | 0.35        | rad/s, width of the yaw tracking kernel        |
+    | `velocity_window`            | 1.0         | s, velocities averaged for tracking (0: 1 step)|
     | `include_command`            | True        | add the `command` observation group            |
     | `xml_file`                   | robot scene | MJCF scene (path, or a file name in assets/)   |
     | `frame_skip`                 | 8           | physics steps per control step (dt = 0.04 s)   |
@@ -214,9 +239,19 @@ class AmosWalkEnv(AmosEnv):
     | `include_<group>`            | True        | each observation group (joint_angles, ...)     |
     | `terminate_when_upside_down` | True        | terminate when UD > 0.75                       |
     | `max_qvel`                   | 1000        | qvel norm above this counts as divergence      |
+    | `floor_friction`             | None        | sliding friction of foot-floor contacts (> 0)  |
+    | `trunk_mass_scale`           | 1.0         | factor on trunk segment mass, inertia (> 0)    |
     | `render_mode`                | None        | see Rendering                                  |
     | `width`, `height`            | 640, 480    | frame size                                     |
     | `camera`                     | `"track"`   | camera name or id; `track` follows the trunk   |
+
+    ``floor_friction`` sets the first (sliding) friction component of every foot geom and of
+    the floor (the feet have ``priority="1"`` and decide their contacts, so both get it): a
+    foot-floor contact then has exactly that coefficient (None: the model's, 1.0).
+    ``trunk_mass_scale`` multiplies the mass and inertia of the trunk segments (WD06: ``trunk``
+    and ``front``; WD08: ``trunk``), so ``env.unwrapped.mass`` (cost of transport, the
+    ``foot_contacts`` normalisation) follows. The defaults keep the model bit for bit; a value
+    that is not finite and > 0 raises ``ValueError`` naming the argument.
 
     An unknown argument raises ``TypeError`` naming it.
 
@@ -227,7 +262,8 @@ class AmosWalkEnv(AmosEnv):
     camera of that name).
 
     ## Version History
-    * v0: initial version.
+    * v0: initial version. Since 2026-12-16 the tracking terms use the velocities averaged over
+      ``velocity_window`` (1 s); before, the per-step ones (``velocity_window=0`` restores it).
     """
 
     scenario_class = WalkScenario

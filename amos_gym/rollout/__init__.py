@@ -3,11 +3,12 @@
 - :func:`run_episode` runs a policy in one env and returns a :class:`Trace`;
 - :mod:`amos_gym.rollout.metrics` holds the metrics, pure functions of a Trace;
 - :func:`evaluate` steps a whole population over several seeds at once (:class:`Task`,
-  :class:`Evaluation`), with the same numbers as :func:`run_episode`.
+  :class:`Evaluation`), with the same numbers as :func:`run_episode`; :func:`evaluate_policy`
+  does the same for one policy of any kind (SB3 models, residual policies).
 """
 
 from amos_gym.rollout.episode import run_episode
-from amos_gym.rollout.evaluate import Evaluation, Task, evaluate
+from amos_gym.rollout.evaluate import Evaluation, Task, evaluate, evaluate_policy
 from amos_gym.rollout.trace import Trace
 
-__all__ = ["Evaluation", "Task", "Trace", "evaluate", "run_episode"]
+__all__ = ["Evaluation", "Task", "Trace", "evaluate", "evaluate_policy", "run_episode"]

@@ -13,10 +13,10 @@ depend on its batch neighbours or the thread count.
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import gymnasium as gym
 import numpy as np
@@ -182,16 +182,60 @@ def evaluate(
         raise ValueError(f"got {len(options)} reset options for {s} seeds")
     rows = Rows(task.scenario(), b * s, threads=threads or default_threads())
     try:
-        traces = _run(
+        policy = make_policy(
             task,
             rows,
             np.repeat(values, s, axis=0),
             None if nets is None else [n for n in nets for _ in seeds],
-            seeds * b,
-            None if options is None else list(options) * b,
         )
+        traces = _run(task, rows, policy, seeds * b, None if options is None else list(options) * b)
     finally:
         rows.close()
+    return _evaluation(task, traces, b, seeds, keep_traces, t0)
+
+
+class BatchPolicy(Protocol):
+    """What :func:`evaluate_policy` steps: one action row per observation row (SB3's
+    ``predict`` convention), reset at the start of the episodes."""
+
+    def predict(self, observation: np.ndarray, deterministic: bool = True) -> tuple[Any, Any]: ...
+
+    def reset(self) -> None: ...
+
+
+def evaluate_policy(
+    task: Task,
+    make: Callable[[Rows], BatchPolicy],
+    seeds: Sequence[int],
+    threads: int | None = None,
+    keep_traces: bool = False,
+    options: Sequence[Mapping[str, Any] | None] | None = None,
+) -> Evaluation:
+    """Evaluate one policy of any kind (an SB3 model, a residual policy, ...) on every seed of
+    ``seeds``, with the same rows, steps, traces and metrics as :func:`evaluate`.
+
+    ``make(rows)`` builds the policy for ``rows`` (``rows.n == len(seeds)`` rows, one episode
+    each; ``rows.observation_structure`` describes the observation). The result has B = 1.
+    """
+    t0 = time.perf_counter()
+    seeds = tuple(int(s) for s in seeds)
+    if not seeds:
+        raise ValueError("evaluate_policy needs at least one seed")
+    if options is not None and len(options) != len(seeds):
+        raise ValueError(f"got {len(options)} reset options for {len(seeds)} seeds")
+    rows = Rows(task.scenario(), len(seeds), threads=threads or default_threads())
+    try:
+        traces = _run(task, rows, make(rows), seeds, options)
+    finally:
+        rows.close()
+    return _evaluation(task, traces, 1, seeds, keep_traces, t0)
+
+
+def _evaluation(
+    task: Task, traces: list[Trace], b: int, seeds: tuple[int, ...], keep: bool, t0: float
+) -> Evaluation:
+    """Metrics (B, S) and the objective of B x S traces, candidate-major."""
+    s = len(seeds)
     names = list(M.METRICS)
     out = {k: np.zeros((b, s)) for k in names}
     for i, tr in enumerate(traces):
@@ -209,21 +253,19 @@ def evaluate(
         seeds=seeds,
         env_steps=int(sum(t.steps for t in traces)),
         wall_time=time.perf_counter() - t0,
-        traces=[traces[i * s : (i + 1) * s] for i in range(b)] if keep_traces else None,
+        traces=[traces[i * s : (i + 1) * s] for i in range(b)] if keep else None,
     )
 
 
 def _run(
     task: Task,
     rows: Rows,
-    values: np.ndarray,
-    networks: list[Network] | None,
+    policy: BatchPolicy,
     seeds: Sequence[int],
     options: Sequence[Mapping[str, Any] | None] | None = None,
 ) -> list[Trace]:
-    """Every row from its reset to its end; one Trace per row."""
+    """Every row from its reset to its end under ``policy``; one Trace per row."""
     n, steps = rows.n, steps_of(task.seconds, rows.dt)
-    policy = make_policy(task, rows, values, networks)
     all_rows = np.arange(n)
     obs, info = rows.reset(all_rows, [seeding.np_random(sd)[0] for sd in seeds], options)
     policy.reset()

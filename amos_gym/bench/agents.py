@@ -1,0 +1,192 @@
+"""Reinforcement-learning contenders: SB3 training that resumes where it stopped, and the
+trained agents as batched policies for :func:`amos_gym.rollout.evaluate_policy`.
+
+A training folder holds ``checkpoint/`` (``model.zip``, the SAC replay buffer, the
+``VecNormalize`` statistics and ``state.json`` with the steps and wall time done, each written
+to a temporary file and renamed into place), ``monitor/seg<k>/`` (SB3 ``Monitor`` files, one
+segment per start or resume) and, once finished, ``model.zip``, ``vecnormalize.pkl`` and
+``done.json``. A resumed run loads the last checkpoint and trains the remaining steps; the
+environments restart their episodes, so a resumed run is not bit-identical to an uninterrupted
+one (SB3 does not save the envs' state).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import pickle
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from amos_gym.bench.residual import SCALE, ResidualPolicy, ResidualWrapper, make_controller
+from amos_gym.bench.zoo import Hyperparams
+
+CHECKPOINT = "checkpoint"
+
+
+def _replace(tmp: Path, path: Path) -> None:
+    with open(tmp, "rb") as f:
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def _write_json(path: Path, data: dict[str, Any]) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(data, indent=1))
+    _replace(tmp, path)
+
+
+def _make_venv(hp: Hyperparams, env_kwargs: dict[str, Any], steps: int, seed: int, monitor: Path):
+    from stable_baselines3.common.env_util import make_vec_env
+
+    import amos_gym  # noqa: F401  (registers the ids in this process)
+
+    monitor.mkdir(parents=True, exist_ok=True)
+    return make_vec_env(
+        hp.env_id,
+        n_envs=hp.n_envs,
+        seed=seed,
+        env_kwargs={**env_kwargs, "max_episode_steps": steps},
+        wrapper_class=hp.wrapper(),
+        monitor_dir=str(monitor),
+    )
+
+
+def train(
+    out: str | Path,
+    hp: Hyperparams,
+    env_kwargs: dict[str, Any],
+    episode_steps: int,
+    seed: int,
+    budget: int,
+    checkpoint_every: int = 20_000,
+) -> dict[str, Any]:
+    """Train ``hp``'s algorithm for ``budget`` env steps (or finish a stopped run) in ``out``;
+    returns ``done.json``'s content (env steps used, wall time)."""
+    import torch
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    out = Path(out)
+    done = out / "done.json"
+    if done.is_file():
+        return json.loads(done.read_text())
+    torch.set_num_threads(1)
+    ck = out / CHECKPOINT
+    ck.mkdir(parents=True, exist_ok=True)
+    state = json.loads((ck / "state.json").read_text()) if (ck / "state.json").is_file() else {}
+    segment = int(state.get("segments", 0))
+    venv = _make_venv(hp, env_kwargs, episode_steps, seed + 1000 * segment,
+                      out / "monitor" / f"seg{segment}")  # fmt: skip
+    cls = hp.algo_class()
+    resumed = (ck / "model.zip").is_file()
+    if hp.normalize is not None:
+        if resumed:
+            with open(ck / "vecnormalize.pkl", "rb") as f:  # our own checkpoint
+                norm = pickle.load(f)
+            norm.set_venv(venv)
+            venv = norm
+        else:
+            venv = VecNormalize(venv, gamma=hp.kwargs.get("gamma", 0.99), **hp.normalize)
+    if resumed:
+        model = cls.load(ck / "model.zip", env=venv, device="cpu")
+        if (ck / "replay_buffer.pkl").is_file():
+            model.load_replay_buffer(ck / "replay_buffer.pkl")
+    else:
+        model = cls(hp.policy, venv, seed=seed, device="cpu", verbose=0, **hp.kwargs)
+    wall = float(state.get("wall_time", 0.0))
+    chunk = max(int(checkpoint_every), 1)
+    while model.num_timesteps < budget:
+        t0 = time.perf_counter()
+        model.learn(min(chunk, budget - model.num_timesteps), reset_num_timesteps=False,
+                    progress_bar=False)  # fmt: skip
+        wall += time.perf_counter() - t0
+        _checkpoint(model, venv, ck, wall, segment + 1)
+    venv.close()
+    for name in ("model.zip", "vecnormalize.pkl"):
+        if (ck / name).is_file():
+            os.replace(ck / name, out / name)
+    result = {"env_steps": int(model.num_timesteps), "wall_time": round(wall, 3),
+              "segments": segment + 1, "seed": seed}  # fmt: skip
+    _write_json(done, result)
+    (ck / "replay_buffer.pkl").unlink(missing_ok=True)  # large; the run is over
+    return result
+
+
+def _checkpoint(model: Any, venv: Any, ck: Path, wall: float, segments: int) -> None:
+    """The model, buffer and statistics, each written then renamed; state.json last."""
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    model.save(ck / "model.tmp.zip")
+    _replace(ck / "model.tmp.zip", ck / "model.zip")
+    if hasattr(model, "replay_buffer") and model.replay_buffer is not None:
+        model.save_replay_buffer(ck / "replay_buffer.tmp.pkl")
+        _replace(ck / "replay_buffer.tmp.pkl", ck / "replay_buffer.pkl")
+    if isinstance(venv, VecNormalize):
+        venv.save(ck / "vecnormalize.tmp.pkl")
+        _replace(ck / "vecnormalize.tmp.pkl", ck / "vecnormalize.pkl")
+    _write_json(ck / "state.json", {"env_steps": int(model.num_timesteps),
+                                    "wall_time": round(wall, 3), "segments": segments})  # fmt: skip
+
+
+def learning_curve(out: str | Path) -> tuple[np.ndarray, np.ndarray]:
+    """(cumulative env steps, episode return) of every finished training episode, in the order
+    they ended, over all segments: the rows of SB3's ``Monitor`` files (a ``#{json}`` header
+    with ``t_start``, then ``r,l,t``) ordered by their end time ``t_start + t``."""
+    ends, lengths, returns = [], [], []
+    for path in sorted((Path(out) / "monitor").glob("seg*/*.monitor.csv")):
+        with open(path) as f:
+            t_start = json.loads(f.readline()[1:])["t_start"]
+            for row in csv.DictReader(f):
+                ends.append(t_start + float(row["t"]))
+                lengths.append(int(row["l"]))
+                returns.append(float(row["r"]))
+    order = np.argsort(np.array(ends), kind="stable")
+    return np.cumsum(np.array(lengths, dtype=np.int64)[order]), np.array(returns)[order]
+
+
+class Normalized:
+    """An SB3 model whose inputs pass through saved ``VecNormalize`` statistics (if any)."""
+
+    def __init__(self, model: Any, norm: Any = None) -> None:
+        self.model, self.norm = model, norm
+
+    def predict(self, x: np.ndarray, deterministic: bool = True):
+        if self.norm is not None:
+            x = self.norm.normalize_obs(x)
+        return self.model.predict(x, deterministic=deterministic)
+
+    def reset(self) -> None:
+        """SB3's MLP policies hold no state between steps."""
+
+
+def load_agent(out: str | Path, hp: Hyperparams) -> Normalized:
+    """The trained model of the finished run in ``out``, with its input statistics."""
+    out = Path(out)
+    if not (out / "done.json").is_file():
+        raise FileNotFoundError(f"{out} holds no finished training run (done.json)")
+    model = hp.algo_class().load(out / "model.zip", device="cpu")
+    norm = None
+    if (out / "vecnormalize.pkl").is_file():
+        with open(out / "vecnormalize.pkl", "rb") as f:  # written by train()
+            norm = pickle.load(f)
+        norm.training = False
+    return Normalized(model, norm)
+
+
+def batch_policy(out: str | Path, hp: Hyperparams, rows: Any) -> Any:
+    """The policy of a finished run for :func:`amos_gym.rollout.evaluate_policy` over ``rows``:
+    the agent itself, or the residual composition when ``hp`` wraps the env in
+    :class:`~amos_gym.bench.residual.ResidualWrapper`."""
+    agent = load_agent(out, hp)
+    for path, kw in hp.wrappers:
+        if path.endswith(ResidualWrapper.__name__):
+            ctrl = make_controller(rows.robot.name, kw.get("controller", "forward"),
+                                   rows.observation_structure, kw.get("params"))  # fmt: skip
+            return ResidualPolicy(ctrl, agent, kw.get("scale", SCALE))
+    if hp.wrappers:
+        raise ValueError(f"cannot evaluate an agent trained behind {hp.wrappers} in batch")
+    return agent

@@ -1,0 +1,44 @@
+"""Robustness conditions: one env argument moved away from the task's nominal value at a time.
+
+A condition is named ``<argument>=<value>`` (``sensor_noise=0.1``, ``servo_latency=2``,
+``floor_friction=0.6``, ``trunk_mass_scale=1.15``) and is the task's ``env_kwargs`` with that
+one argument replaced; ``nominal`` is the task's own ``env_kwargs``. Conditions that give the
+same arguments as ``nominal`` (``sensor_noise=0.05`` on a task trained at 0.05) are evaluated
+once and reported under both names.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+#: The varied env arguments (:class:`amos_gym.envs.core.Scenario`) and their default values.
+ARGUMENTS: dict[str, float | None] = {
+    "sensor_noise": 0.0,
+    "servo_latency": 0,
+    "floor_friction": None,  # None: the models' own (feet 1.0, with priority over the floor)
+    "trunk_mass_scale": 1.0,
+}
+NOMINAL = "nominal"
+
+
+def conditions(
+    nominal: Mapping[str, Any], grid: Mapping[str, Sequence[float]]
+) -> dict[str, dict[str, Any]]:
+    """``{name: env_kwargs}``: ``nominal`` first, then one entry per value of ``grid``
+    (argument -> values)."""
+    out = {NOMINAL: dict(nominal)}
+    for arg, values in grid.items():
+        if arg not in ARGUMENTS:
+            valid = ", ".join(ARGUMENTS)
+            raise ValueError(f"conditions: unknown argument {arg!r} (valid: {valid})")
+        for v in values:
+            out[f"{arg}={v:g}"] = {**nominal, arg: int(v) if arg == "servo_latency" else float(v)}
+    return out
+
+
+def key(env_kwargs: Mapping[str, Any]) -> tuple:
+    """A hashable identity of a condition's arguments, with defaults filled in, so that two
+    names of the same env evaluate once."""
+    full = {**ARGUMENTS, **env_kwargs}
+    return tuple(sorted((k, repr(v)) for k, v in full.items()))

@@ -1,0 +1,277 @@
+"""The benchmark suite: RL Zoo hyperparameters, configs, the residual policy, resumable SB3
+training, the robustness conditions and an end-to-end ``amos bench`` on a tiny config."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import yaml
+
+import amos_gym  # noqa: F401
+from amos_gym.bench import agents, zoo
+from amos_gym.bench.conditions import NOMINAL, conditions, key
+from amos_gym.bench.config import ConfigError, load_config, resolve
+from amos_gym.bench.residual import ResidualPolicy, ResidualWrapper
+from amos_gym.control import LocomotionPolicy, SensorDrivenPolicy
+from amos_gym.neural import ParameterSet
+from amos_gym.rollout import Task, evaluate, evaluate_policy, run_episode
+
+REPO = Path(__file__).resolve().parents[1]
+RL = REPO / "configs" / "rl"
+
+
+# ---------------------------------------------------------------------------- zoo files
+@pytest.mark.parametrize("name,algo", [("ppo", "ppo"), ("sac", "sac"), ("residual_ppo", "ppo")])
+def test_zoo_files_parse_for_every_benchmark_env(name: str, algo: str) -> None:
+    cfg = load_config(REPO / "configs" / "bench.yaml")
+    for t in cfg["tasks"].values():
+        hp = zoo.load(RL / f"{name}.yml", algo, t["env_id"])
+        assert hp.policy == "MlpPolicy" and hp.n_timesteps == 100_000 and hp.n_envs == 4
+        assert "policy_kwargs" in hp.kwargs and isinstance(hp.kwargs["policy_kwargs"], dict)
+        # every other key is an argument of the SB3 constructor
+        import inspect
+
+        params = inspect.signature(hp.algo_class().__init__).parameters
+        assert set(hp.kwargs) <= set(params), set(hp.kwargs) - set(params)
+    res = zoo.load(RL / "residual_ppo.yml", "ppo", "AmosWD06Obstacles-v0")
+    assert res.wrappers == [
+        ("amos_gym.bench.residual.ResidualWrapper", {"controller": "sensor", "scale": 0.3})
+    ]
+
+
+def test_zoo_parse_reads_the_zoo_conventions_and_names_bad_keys() -> None:
+    hp = zoo.parse(
+        {"n_timesteps": 1e4, "normalize": "dict(norm_obs=True, norm_reward=False)",
+         "learning_rate": "lin_1e-3", "policy_kwargs": "dict(net_arch=[8])"},
+        "ppo", "AmosWD06-v0",
+    )  # fmt: skip
+    assert hp.n_timesteps == 10_000 and hp.normalize == {"norm_obs": True, "norm_reward": False}
+    assert hp.kwargs["learning_rate"](1.0) == pytest.approx(1e-3)
+    assert hp.kwargs["learning_rate"](0.5) == pytest.approx(5e-4)
+    assert hp.kwargs["policy_kwargs"] == {"net_arch": [8]}
+    with pytest.raises(ValueError, match="n_timesteps is missing"):
+        zoo.parse({}, "ppo", "AmosWD06-v0")
+    with pytest.raises(ValueError, match="unknown algorithm 'dqn2'"):
+        zoo.parse({"n_timesteps": 1}, "dqn2", "AmosWD06-v0")
+    with pytest.raises(ValueError, match="policy_kwargs: cannot read"):
+        zoo.parse({"n_timesteps": 1, "policy_kwargs": "dict(net_arch=[8]"}, "ppo", "x")
+    with pytest.raises(ValueError, match="no section for 'AmosWD08Escape-v0'"):
+        zoo.load(RL / "ppo.yml", "ppo", "AmosWD08Escape-v0")
+    with pytest.raises(ValueError, match="cannot import 'amos_gym.nope.Wrapper'"):
+        zoo.parse({"n_timesteps": 1, "env_wrapper": "amos_gym.nope.Wrapper"}, "ppo", "x").wrapper()
+
+
+# ---------------------------------------------------------------------------- configs
+def test_bench_configs_profiles_and_errors(tmp_path: Path) -> None:
+    quick = load_config(REPO / "configs" / "bench_quick.yaml")
+    full = load_config(REPO / "configs" / "bench_quick.yaml", "full")
+    assert quick["profile"] == "quick" and full["profile"] == "full"
+    assert quick["budget"] < full["budget"] <= 300_000
+    assert quick["tasks"]["wd06_obstacles"]["seconds"] < full["tasks"]["wd06_obstacles"]["seconds"]
+    assert set(full["conditions"]) == {"sensor_noise", "servo_latency", "floor_friction",
+                                       "trunk_mass_scale"}  # fmt: skip
+    assert full["tasks"]["wd06_obstacles"]["env_kwargs"] == {"sensor_noise": 0.05}
+    assert full["evaluation"]["episodes"] >= 10 and len(full["train_seeds"]) >= 3
+    base = yaml.safe_load((REPO / "configs" / "bench.yaml").read_text())
+    root = REPO / "configs"
+    for patch, msg in [
+        ({"evaluation": {"episods": 3}}, "evaluation.episods: unknown key"),
+        ({"profile": "medium"}, "profile: must be one of"),
+        ({"budget": 0}, "budget: must be an integer >= 1"),
+        ({"contenders": {"x": {"kind": "dqn"}}}, "contenders.x.kind: must be one of"),
+        ({"contenders": {"x": {"kind": "paper", "tasks": ["moon"]}}}, "unknown task 'moon'"),
+        ({"contenders": {"x": {"kind": "ppo", "hyperparams": "rl/none.yml"}}}, "not found"),
+        ({"tasks": {"t": {"env_id": "AmosWD09-v0"}}}, "tasks.t.env_id: unknown id"),
+        ({"tasks": {"t": {"env_id": "AmosWD06-v0", "controler": "x"}}}, "tasks.t.controler"),
+        ({"conditions": {"gravity": [1.0]}}, "unknown argument 'gravity'"),
+    ]:
+        data = json.loads(json.dumps(base))
+        for k, v in patch.items():
+            if k in ("contenders", "tasks") and isinstance(v, dict):
+                data[k] = v if k == "tasks" else {**data[k], **v}
+            else:
+                data[k] = {**data[k], **v} if isinstance(v, dict) and k in data else v
+        if "tasks" in patch:
+            data["contenders"] = {"paper": {"kind": "paper"}}
+        with pytest.raises(ConfigError, match=msg):
+            resolve(data, root)
+
+
+# ---------------------------------------------------------------------------- conditions
+def test_conditions_change_one_argument_and_merge_duplicates() -> None:
+    grid = {"sensor_noise": [0.0, 0.05, 0.1], "servo_latency": [0, 2]}
+    c = conditions({"sensor_noise": 0.05}, grid)
+    assert list(c) == [NOMINAL, "sensor_noise=0", "sensor_noise=0.05", "sensor_noise=0.1",
+                       "servo_latency=0", "servo_latency=2"]  # fmt: skip
+    assert c["servo_latency=2"] == {"sensor_noise": 0.05, "servo_latency": 2}
+    assert key(c[NOMINAL]) == key(c["sensor_noise=0.05"]) == key(c["servo_latency=0"])
+    assert key(c[NOMINAL]) != key(c["sensor_noise=0.1"])
+
+
+def test_robustness_conditions_reach_the_robot() -> None:
+    """Each varied argument changes the paper's walking (the condition is not a label)."""
+    base = Task("AmosWD06-v0", 4.0, "forward", "episode_return")
+    ref = evaluate(base, [ParameterSet()], [3]).metrics["distance"][0, 0]
+    for kw in ({"servo_latency": 2}, {"floor_friction": 0.3}, {"trunk_mass_scale": 1.15}):
+        t = Task("AmosWD06-v0", 4.0, "forward", "episode_return", kw)
+        d = evaluate(t, [ParameterSet()], [3]).metrics["distance"][0, 0]
+        assert d != ref, kw
+    # sensor noise reaches the sensor-driven controller's inputs in the obstacle arenas
+    t0 = Task("AmosWD06Obstacles-v0", 4.0, "sensor", "episode_return", {"sensor_noise": 0.0})
+    t1 = Task("AmosWD06Obstacles-v0", 4.0, "sensor", "episode_return", {"sensor_noise": 0.1})
+    opts = [{"arena_seed": 7}]
+    a = evaluate(t0, [ParameterSet()], [1], options=opts, keep_traces=True).traces[0][0]
+    b = evaluate(t1, [ParameterSet()], [1], options=opts, keep_traces=True).traces[0][0]
+    assert not np.array_equal(a.position, b.position)
+
+
+# ---------------------------------------------------------------------------- residual
+class _Linear:
+    """A fixed 'learned' policy: a = tanh(W x), for tests without training."""
+
+    def __init__(self, n_in: int, n_out: int, seed: int = 0) -> None:
+        self.w = np.random.default_rng(seed).normal(0, 0.3, (n_out, n_in))
+
+    def predict(self, x: np.ndarray, deterministic: bool = True):
+        x = np.asarray(x, dtype=np.float64)
+        return np.tanh(x @ self.w.T), None
+
+
+class _Zero:
+    def predict(self, x: np.ndarray, deterministic: bool = True):
+        return np.zeros((len(x), 18)), None
+
+
+def test_residual_with_zero_correction_is_the_paper_controller() -> None:
+    task = Task("AmosWD06-v0", 3.0, "forward", "episode_return")
+    paper = evaluate(task, [ParameterSet()], [4, 5])
+    res = evaluate_policy(
+        task, lambda rows: ResidualPolicy(LocomotionPolicy("wd06", "forward"), _Zero()), [4, 5]
+    )
+    for m in ("episode_return", "forward_velocity", "cost_of_transport"):
+        np.testing.assert_array_equal(paper.metrics[m], res.metrics[m])
+
+
+def test_residual_correction_is_bounded_and_batch_equals_the_wrapper() -> None:
+    task = Task("AmosWD06Obstacles-v0", 2.0, "sensor", "episode_return", {"sensor_noise": 0.05})
+    env = ResidualWrapper(task.make_env(), controller="sensor", scale=0.3)
+    assert env.observation_space.shape == (env.env.observation_space.shape[0] + 18,)
+    learned = _Linear(env.observation_space.shape[0], 18)
+    returns = []
+    for seed in (11, 12):
+        obs, _ = env.reset(seed=seed, options={"arena_seed": 30 + seed})
+        total = 0.0
+        for _ in range(task.steps):
+            u = obs[-18:].astype(np.float64)
+            a = learned.predict(obs[None])[0][0]
+            sent = np.clip(u + 0.3 * a, -1, 1)
+            assert np.all(np.abs(sent - u) <= 0.3 + 1e-6)
+            obs, r, term, trunc, _ = env.step(a)
+            total += r
+            if term or trunc:
+                break
+        returns.append(total)
+
+    def make(rows):
+        ctrl = SensorDrivenPolicy("wd06", observation_structure=rows.observation_structure)
+        return ResidualPolicy(ctrl, learned, 0.3)
+
+    batch = evaluate_policy(task, make, [11, 12], options=[{"arena_seed": 41}, {"arena_seed": 42}])
+    np.testing.assert_allclose(batch.metrics["episode_return"][0], returns, rtol=1e-6)
+    with pytest.raises(ValueError, match="residual scale"):
+        ResidualWrapper(gym.make("AmosWD06-v0"), scale=0.0)
+    with pytest.raises(ValueError, match="unknown controller 'trot'"):
+        ResidualWrapper(gym.make("AmosWD06-v0"), controller="trot")
+
+
+# ---------------------------------------------------------------------------- RL training
+def test_sb3_training_resumes_from_its_checkpoint(tmp_path: Path, monkeypatch) -> None:
+    hp = zoo.parse({"n_timesteps": 1, "policy": "MlpPolicy", "n_envs": 2, "normalize": True,
+                    "n_steps": 64, "batch_size": 64, "n_epochs": 1}, "ppo", "AmosWD06-v0")  # fmt: skip
+    calls = {"n": 0}
+    real = agents._checkpoint
+
+    def stop_after_first(*args, **kw):
+        real(*args, **kw)
+        calls["n"] += 1
+        if calls["n"] == 1:
+            raise KeyboardInterrupt  # the run is killed after its first checkpoint
+
+    monkeypatch.setattr(agents, "_checkpoint", stop_after_first)
+    with pytest.raises(KeyboardInterrupt):
+        agents.train(tmp_path, hp, {}, 50, seed=0, budget=512, checkpoint_every=256)
+    state = json.loads((tmp_path / "checkpoint" / "state.json").read_text())
+    assert state["env_steps"] == 256 and not (tmp_path / "done.json").exists()
+    done = agents.train(tmp_path, hp, {}, 50, seed=0, budget=512, checkpoint_every=256)
+    assert done["env_steps"] == 512 and done["segments"] == 2
+    x, y = agents.learning_curve(tmp_path)
+    assert len(x) >= 8 and np.all(np.diff(x) > 0) and np.all(np.isfinite(y))
+    assert sorted(p.name for p in (tmp_path / "monitor").iterdir()) == ["seg0", "seg1"]
+    # the trained agent, with its saved normalisation, as a batched policy
+    task = Task("AmosWD06-v0", 1.0, "forward", "episode_return")
+    ev = evaluate_policy(task, lambda rows: agents.batch_policy(tmp_path, hp, rows), [1, 2])
+    assert ev.metrics["duration"].tolist() == [[1.0, 1.0]]
+    single = run_episode(task.make_env(), agents.load_agent(tmp_path, hp), seed=1)
+    assert single.reward.sum() == pytest.approx(ev.metrics["episode_return"][0, 0], rel=1e-6)
+
+
+# ---------------------------------------------------------------------------- end to end
+TINY = """
+name: tiny
+workers: 1
+budget: 600
+checkpoint_every: 300
+train_seeds: [0, 1]
+evaluation: {episodes: 2, seed: 900, arena_seed: 950}
+conditions: {servo_latency: [2]}
+tasks:
+  walk:
+    env_id: AmosWD06-v0
+    seconds: 2.0
+    controller: forward
+    paper: {speed: 0.065}
+contenders:
+  paper: {kind: paper}
+  cmaes: {kind: cmaes, popsize: 2}
+  ppo: {kind: ppo, hyperparams: RL/ppo.yml, override: {n_envs: 1, n_steps: 100, batch_size: 50}}
+"""
+
+
+def test_amos_bench_end_to_end_and_resume(tmp_path: Path) -> None:
+    from amos_gym.cli import main
+
+    (tmp_path / "RL").mkdir()
+    shutil.copy(RL / "ppo.yml", tmp_path / "RL" / "ppo.yml")
+    (tmp_path / "tiny.yaml").write_text(TINY)
+    out = tmp_path / "out"
+    assert main(["bench", str(tmp_path / "tiny.yaml"), "--out", str(out), "--quiet"]) == 0
+    res = json.loads((out / "results.json").read_text())
+    assert res["complete"] and res["format"] == "amos-gym/bench" and res["machine"]["cores"]
+    walk = res["results"]["walk"]
+    assert set(walk) == {"paper", "cmaes", "ppo"}
+    assert walk["ppo"]["training"]["env_steps"][0] == 600  # 6 rollouts of 100
+    assert 0 < walk["cmaes"]["training"]["env_steps"][0] <= 600  # budget // per generation
+    assert walk["paper"]["conditions"]["nominal"]["forward_velocity"][0] > 0.03
+    assert set(walk["paper"]["conditions"]) == {"nominal", "servo_latency=2"}
+    table = (out / "table.md").read_text()
+    assert "| paper |" in table and "6.5 cm/s" in table and "servo_latency=2" in table
+    for png in ("learning_curves.png", "speed.png", "robustness.png"):
+        assert (out / png).stat().st_size > 5000
+    assert set(res["curves"]["walk"]) == {"cmaes", "ppo"}
+    # the same folder again: an error; --resume recomputes only what is missing
+    assert main(["bench", str(tmp_path / "tiny.yaml"), "--out", str(out), "--quiet"]) == 2
+    victim = out / "eval" / "walk" / "ppo" / "seed1.json"
+    before = json.loads(victim.read_text())
+    victim.unlink()
+    stamp = (out / "eval" / "walk" / "cmaes" / "seed0.json").stat().st_mtime_ns
+    assert main(["bench", "--resume", str(out), "--quiet"]) == 0
+    after = json.loads(victim.read_text())["conditions"]
+    assert {c: v["metrics"] for c, v in after.items()} == {
+        c: v["metrics"] for c, v in before["conditions"].items()
+    }  # deterministic: the same training seed gives the same agent and the same numbers
+    assert (out / "eval" / "walk" / "cmaes" / "seed0.json").stat().st_mtime_ns == stamp
