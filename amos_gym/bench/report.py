@@ -171,17 +171,20 @@ def table(cfg: Mapping[str, Any], agg: Mapping[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def plots(cfg: Mapping[str, Any], agg: Mapping[str, Any], cur: Mapping[str, Any], out: Path):
-    """``learning_curves.png``, ``speed.png`` and ``robustness.png`` in ``out``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
+def _colours(cfg: Mapping[str, Any]) -> dict[str, Any]:
     import matplotlib.pyplot as plt
 
-    tasks = list(agg)
-    names = list(cfg["contenders"])
-    colour = {c: plt.cm.tab10(i % 10) for i, c in enumerate(names)}
+    return {c: plt.cm.tab10(i % 10) for i, c in enumerate(cfg["contenders"])}
 
+
+def learning_curves_figure(cfg: Mapping[str, Any], agg: Mapping[str, Any],
+                           cur: Mapping[str, Any]):  # fmt: skip
+    """Training return against env steps, one panel per task: evolution's generation best, RL's
+    rolling mean of 10 training episodes (mean over seeds, band: min-max), and the paper's
+    held-out return as a dashed line."""
+    import matplotlib.pyplot as plt
+
+    tasks, colour = list(agg), _colours(cfg)
     fig, axes = plt.subplots(1, len(tasks), figsize=(5 * len(tasks), 3.6), squeeze=False)
     for ax, task in zip(axes[0], tasks, strict=True):
         for cname, runs in cur.get(task, {}).items():
@@ -208,9 +211,15 @@ def plots(cfg: Mapping[str, Any], agg: Mapping[str, Any], cur: Mapping[str, Any]
         ax.legend(fontsize=7)
     fig.suptitle("Learning curves (evolution: generation best; RL: rolling mean of 10 episodes)")
     fig.tight_layout()
-    fig.savefig(out / "learning_curves.png", dpi=90)
-    plt.close(fig)
+    return fig
 
+
+def speed_figure(cfg: Mapping[str, Any], agg: Mapping[str, Any]):
+    """Forward speed on the held-out episodes (nominal), per contender and task; the paper's
+    figure where it has one."""
+    import matplotlib.pyplot as plt
+
+    tasks, names, colour = list(agg), list(cfg["contenders"]), _colours(cfg)
     fig, ax = plt.subplots(figsize=(1.2 * len(names) * len(tasks) / 2 + 3, 3.6))
     width = 0.8 / len(names)
     for i, cname in enumerate(names):
@@ -231,9 +240,14 @@ def plots(cfg: Mapping[str, Any], agg: Mapping[str, Any], cur: Mapping[str, Any]
     ax.set(ylabel="forward speed (cm/s)", title="Speed on held-out episodes (nominal)")
     ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()
-    fig.savefig(out / "speed.png", dpi=90)
-    plt.close(fig)
+    return fig
 
+
+def robustness_figure(cfg: Mapping[str, Any], agg: Mapping[str, Any]):
+    """Task return under each condition (one argument changed at a time), per task."""
+    import matplotlib.pyplot as plt
+
+    tasks, colour = list(agg), _colours(cfg)
     fig, axes = plt.subplots(1, len(tasks), figsize=(5 * len(tasks), 3.8), squeeze=False)
     for ax, task in zip(axes[0], tasks, strict=True):
         conds = list(next(iter(agg[task].values()))["conditions"])
@@ -247,8 +261,34 @@ def plots(cfg: Mapping[str, Any], agg: Mapping[str, Any], cur: Mapping[str, Any]
         ax.legend(fontsize=7)
     fig.suptitle("Robustness: one condition changed at a time from the task's nominal")
     fig.tight_layout()
-    fig.savefig(out / "robustness.png", dpi=90)
-    plt.close(fig)
+    return fig
+
+
+def plots(cfg: Mapping[str, Any], agg: Mapping[str, Any], cur: Mapping[str, Any], out: Path):
+    """``learning_curves.png``, ``speed.png`` and ``robustness.png`` in ``out``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    for name, fig in (
+        ("learning_curves", learning_curves_figure(cfg, agg, cur)),
+        ("speed", speed_figure(cfg, agg)),
+        ("robustness", robustness_figure(cfg, agg)),
+    ):
+        fig.savefig(out / f"{name}.png", dpi=90)
+        plt.close(fig)
+
+
+def load(out: str | Path) -> dict[str, Any]:
+    """A results folder's ``results.json`` (written by :func:`write`)."""
+    path = Path(out) / "results.json"
+    if not path.is_file():
+        raise FileNotFoundError(f"{out} holds no results.json")
+    data = json.loads(path.read_text())
+    if data.get("format") != "amos-gym/bench":
+        raise ValueError(f"{path} is not an amos-gym benchmark result")
+    return data
 
 
 def write(cfg: Mapping[str, Any], out: str | Path, command: str | None = None) -> dict[str, Any]:

@@ -249,6 +249,9 @@ def run_job(cfg: dict[str, Any], out: str | Path, job: Job) -> dict[str, Any]:
 
 
 def _worker(cfg: dict[str, Any], out: str, job: Job) -> tuple[Job, str | None]:
+    import torch
+
+    torch.set_num_threads(1)  # one job per core: the workers are the parallelism
     try:
         run_job(cfg, out, job)
         return job, None
