@@ -200,6 +200,11 @@ def learning_curves_figure(cfg: Mapping[str, Any], agg: Mapping[str, Any],
             with warnings.catch_warnings():  # grid points before a seed's first episode: NaN
                 warnings.simplefilter("ignore", RuntimeWarning)
                 m, lo, hi = np.nanmean(ys, 0), np.nanmin(ys, 0), np.nanmax(ys, 0)
+            evo = cfg["contenders"][cname]["kind"] in ("cmaes", "ens3")
+            if evo:  # one point per generation: mark them (a short run has one or two)
+                px = np.concatenate([r["env_steps"] for r in runs])
+                py = np.concatenate([r["return"] for r in runs])
+                ax.plot(px, py, "o", ms=2.5, color=colour[cname], alpha=0.5)
             ax.plot(grid, m, color=colour[cname], label=cname)
             if len(ys) > 1:
                 ax.fill_between(grid, lo, hi, color=colour[cname], alpha=0.15, lw=0)
@@ -251,11 +256,15 @@ def robustness_figure(cfg: Mapping[str, Any], agg: Mapping[str, Any]):
     fig, axes = plt.subplots(1, len(tasks), figsize=(5 * len(tasks), 3.8), squeeze=False)
     for ax, task in zip(axes[0], tasks, strict=True):
         conds = list(next(iter(agg[task].values()))["conditions"])
-        for cname, e in agg[task].items():
+        n = len(agg[task])
+        for i, (cname, e) in enumerate(agg[task].items()):
             m = [e["conditions"][c]["episode_return"][0] for c in conds]
             s = [e["conditions"][c]["episode_return"][1] for c in conds]
-            ax.errorbar(range(len(conds)), m, yerr=s, color=colour[cname], marker="o", ms=3,
-                        lw=1, capsize=2, label=cname)  # fmt: skip
+            x = np.arange(len(conds)) + 0.6 * (i - (n - 1) / 2) / max(n, 1)
+            ax.errorbar(x, m, yerr=s, color=colour[cname], marker="o", ms=3, ls="none",
+                        capsize=2, label=cname)  # fmt: skip
+        for k in range(1, len(conds)):
+            ax.axvline(k - 0.5, color="0.9", lw=0.8, zorder=0)
         ax.set_xticks(range(len(conds)), conds, rotation=60, ha="right", fontsize=7)
         ax.set(title=task, ylabel="task return (held-out)")
         ax.legend(fontsize=7)
@@ -317,7 +326,7 @@ def write(cfg: Mapping[str, Any], out: str | Path, command: str | None = None) -
         "curves": cur,
         "jobs": recs,
     }
-    (out / "results.json").write_text(json.dumps(results, indent=1))
+    (out / "results.json").write_text(json.dumps(results))  # compact: every episode is in it
     md = [f"# Benchmark `{cfg['name']}` (profile {cfg['profile']})", ""]
     if command:
         md += [f"Command: `{command}`", ""]
