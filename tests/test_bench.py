@@ -62,7 +62,7 @@ def test_zoo_parse_reads_the_zoo_conventions_and_names_bad_keys() -> None:
         zoo.parse({"n_timesteps": 1, "policy_kwargs": "dict(net_arch=[8]"}, "ppo", "x")
     with pytest.raises(ValueError, match="no section for 'AmosWD08Escape-v0'"):
         zoo.load(RL / "ppo.yml", "ppo", "AmosWD08Escape-v0")
-    with pytest.raises(ValueError, match="cannot import 'amos_gym.nope.Wrapper'"):
+    with pytest.raises(ValueError, match=r"cannot import 'amos_gym\.nope\.Wrapper'"):
         zoo.parse({"n_timesteps": 1, "env_wrapper": "amos_gym.nope.Wrapper"}, "ppo", "x").wrapper()
 
 
@@ -191,8 +191,9 @@ def test_residual_correction_is_bounded_and_batch_equals_the_wrapper() -> None:
 
 # ---------------------------------------------------------------------------- RL training
 def test_sb3_training_resumes_from_its_checkpoint(tmp_path: Path, monkeypatch) -> None:
-    hp = zoo.parse({"n_timesteps": 1, "policy": "MlpPolicy", "n_envs": 2, "normalize": True,
-                    "n_steps": 64, "batch_size": 64, "n_epochs": 1}, "ppo", "AmosWD06-v0")  # fmt: skip
+    section = {"n_timesteps": 1, "policy": "MlpPolicy", "n_envs": 2, "normalize": True,
+               "n_steps": 64, "batch_size": 64, "n_epochs": 1}  # fmt: skip
+    hp = zoo.parse(section, "ppo", "AmosWD06-v0")
     calls = {"n": 0}
     real = agents._checkpoint
 
