@@ -131,6 +131,30 @@ def curves(cfg: Mapping[str, Any], out: Path) -> dict[str, Any]:
     return res
 
 
+def training_configs(cfg: Mapping[str, Any], out: Path) -> dict[str, Any]:
+    """What each learner ran with: the RL Zoo section (with the contender's overrides and the
+    budget) per task, and each evolution job's resolved ``amos evolve`` config."""
+    import yaml
+
+    res: dict[str, Any] = {}
+    for cname, c in cfg["contenders"].items():
+        if c["kind"] == "paper":
+            continue
+        res[cname] = {}
+        for task in c["tasks"]:
+            if c["kind"] in ("cmaes", "ens3"):
+                runs = {}
+                for seed in cfg["train_seeds"]:
+                    f = suite.Job(task, cname, seed).train_dir(out) / "config.yaml"
+                    if f.is_file():
+                        runs[f"seed{seed}"] = yaml.safe_load(f.read_text())
+                res[cname][task] = runs
+            else:
+                # the file's section with the contender's overrides and the budget
+                res[cname][task] = dict(suite.hyperparams(dict(cfg), suite.Job(task, cname, 0)).raw)
+    return res
+
+
 # ---------------------------------------------------------------------------- writing
 def _cell(ms: list[float], scale: float, fmt: str) -> str:
     m, s = ms
@@ -319,6 +343,7 @@ def write(cfg: Mapping[str, Any], out: str | Path, command: str | None = None) -
         "code_version": code_version(),
         "machine": machine(),
         "config": dict(cfg),
+        "training_configs": training_configs(cfg, out),
         "budget": cfg["budget"],
         "complete": not missing,
         "missing_jobs": [f"{j.task}/{j.contender}/{j.tag}" for j in missing],
