@@ -70,6 +70,20 @@ def code_version() -> str:
         return metadata.version("amos-gym")
 
 
+def log_start(out: str | Path, command: str | None) -> None:
+    """Append this start (or resume) of a run to ``out/starts.json``: its time, command and
+    code version, so a report names the code that produced the numbers."""
+    import datetime
+
+    path = Path(out) / "starts.json"
+    starts = json.loads(path.read_text()) if path.is_file() else []
+    starts.append({"time": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
+                   "command": command, "code_version": code_version()})  # fmt: skip
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(starts, indent=1))
+    os.replace(tmp, path)
+
+
 # ---------------------------------------------------------------------------- aggregation
 def aggregate(cfg: Mapping[str, Any], recs: list[dict[str, Any]]) -> dict[str, Any]:
     """``{task: {contender: {condition: {metric: [mean, std]}, "training": ...}}}``."""
@@ -334,13 +348,17 @@ def write(cfg: Mapping[str, Any], out: str | Path, command: str | None = None) -
     cur = curves(cfg, out)
     done = {(r["task"], r["contender"], r["seed"]) for r in recs}
     missing = [j for j in suite.jobs(dict(cfg)) if (j.task, j.contender, j.seed) not in done]
+    starts_file = out / "starts.json"
+    starts = json.loads(starts_file.read_text()) if starts_file.is_file() else []
     results = {
         "format": "amos-gym/bench",
         "format_version": 1,
         "name": cfg["name"],
         "profile": cfg["profile"],
-        "command": command,
-        "code_version": code_version(),
+        "command": starts[0]["command"] if starts else command,
+        # the code of the run's first start (and of any resume), else of this report
+        "code_version": starts[0]["code_version"] if starts else code_version(),
+        "starts": starts,
         "machine": machine(),
         "config": dict(cfg),
         "training_configs": training_configs(cfg, out),
@@ -353,8 +371,8 @@ def write(cfg: Mapping[str, Any], out: str | Path, command: str | None = None) -
     }
     (out / "results.json").write_text(json.dumps(results))  # compact: every episode is in it
     md = [f"# Benchmark `{cfg['name']}` (profile {cfg['profile']})", ""]
-    if command:
-        md += [f"Command: `{command}`", ""]
+    if results["command"]:
+        md += [f"Command: `{results['command']}`", ""]
     mc = results["machine"]
     md += [f"Machine: {mc['cpu']}, {mc['cores']} cores; code {results['code_version']}. Budget "
            f"{cfg['budget']:,} env steps per training run; {cfg['evaluation']['episodes']} "

@@ -56,6 +56,8 @@ def run(args: argparse.Namespace) -> int:
     except ConfigError as e:
         print(f"amos bench: error: {e}", file=sys.stderr)
         return 2
+    if not args.report_only:
+        report.log_start(out, command)
     n = len(suite.jobs(cfg))
     print(f"{cfg['name']} (profile {cfg['profile']}): {n} jobs, budget {cfg['budget']:,} env "
           f"steps per training run, {cfg['workers']} workers -> {out}")  # fmt: skip
