@@ -77,7 +77,8 @@ def log_start(out: str | Path, command: str | None) -> None:
 
     path = Path(out) / "starts.json"
     starts = json.loads(path.read_text()) if path.is_file() else []
-    starts.append({"time": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
+    now = datetime.datetime.now(datetime.timezone.utc)  # datetime.UTC needs 3.11
+    starts.append({"time": now.isoformat(timespec="seconds"),
                    "command": command, "code_version": code_version()})  # fmt: skip
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(json.dumps(starts, indent=1))
