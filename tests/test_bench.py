@@ -276,3 +276,29 @@ def test_amos_bench_end_to_end_and_resume(tmp_path: Path) -> None:
         c: v["metrics"] for c, v in before["conditions"].items()
     }  # deterministic: the same training seed gives the same agent and the same numbers
     assert (out / "eval" / "walk" / "cmaes" / "seed0.json").stat().st_mtime_ns == stamp
+
+
+@pytest.mark.slow
+def test_shipped_quick_profile_runs_every_job(tmp_path: Path) -> None:
+    """``configs/bench_quick.yaml`` as shipped: every contender, task and seed finishes, with
+    the equal budget and the held-out protocol (about 5 minutes on 2 cores)."""
+    from amos_gym.cli import main
+
+    out = tmp_path / "quick"
+    assert main(["bench", str(REPO / "configs" / "bench_quick.yaml"), "--out", str(out),
+                 "--quiet"]) == 0  # fmt: skip
+    res = json.loads((out / "results.json").read_text())
+    assert res["complete"] and not res["missing_jobs"]
+    cfg = res["config"]
+    for task, entries in res["results"].items():
+        assert {"paper", "cmaes", "ens3", "ppo", "sac", "residual_ppo"} <= set(entries)
+        for name, e in entries.items():
+            if cfg["contenders"][name]["kind"] != "paper":
+                assert e["seeds"] == cfg["train_seeds"]
+                steps = e["training"]["env_steps"][0]
+                assert 0.5 * cfg["budget"] < steps <= 1.1 * cfg["budget"], (task, name, steps)
+    for rec in res["jobs"]:
+        nominal = rec["conditions"]["nominal"]
+        assert nominal["seeds"] == list(range(10_000, 10_010))
+        if rec["task"] == "wd06_obstacles":
+            assert nominal["arena_seeds"] == list(range(20_000, 20_010))
