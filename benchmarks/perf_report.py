@@ -1,0 +1,497 @@
+"""One performance report of this machine: controller, env, evaluator, evolution and SB3 PPO.
+
+Measures, in one run on one machine, and prints as markdown (every figure says which statistic
+of how many repeats it is):
+
+1. the sensor-driven controller (WD06, one parameter set per individual, batch axis first) at
+   batch 1 and 1024: microseconds per control step for the whole batch and per row (the best
+   block, ``bench_controller.time_step``);
+2. ``env.step`` of ``gym.make("AmosWD06-v0")`` (and of the bare env) against raw
+   ``mujoco.mj_step(nstep=frame_skip)`` on the same model from the same states (per-step
+   medians, median over blocks, ``bench_env.bench``);
+3. :func:`amos_gym.rollout.evaluate` on 1 and 2 threads against the raw physics of the same
+   steps replayed on one core and on two threads over the 64 rows' own ``MjData`` (best run,
+   ``bench_evaluate``);
+4. evolution evaluations per second on the process backend with 1 and 2 workers (median over
+   generations, ``bench_evolve.toolkit``);
+5. Stable-Baselines3 PPO (``MlpPolicy``, default hyperparameters, one ``DummyVecEnv`` env from
+   ``make_vec_env``, ``torch.set_num_threads(1)``) environment steps per second of ``learn``
+   (rollouts and updates) on ``AmosWD06-v0`` and on Gymnasium's ``Ant-v5`` (skipped, with the
+   reason, if ``Ant-v5`` cannot be made); the median over repeats after a warm-up.
+
+The machine (CPU model, cores, versions, git commit), the load average before and after, and
+the CPU time that other processes used while it measured are printed too, since a shared VM's
+timings depend on what else runs on it.
+
+Run: ``python benchmarks/perf_report.py [--quick] [--json PATH]``. ``--quick`` shortens every
+measurement (and uses ``n_steps=256`` for PPO) for a smoke test of well under a minute; the
+default run takes a few minutes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.metadata
+import importlib.util
+import json
+import math
+import os
+import platform
+import statistics
+import sys
+import time
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+HERE = Path(__file__).resolve().parent
+
+
+def load_bench(name: str) -> ModuleType:
+    """Import ``benchmarks/<name>.py`` by path (``benchmarks`` is not a package)."""
+    if name in sys.modules:
+        return sys.modules[name]
+    spec = importlib.util.spec_from_file_location(name, HERE / f"{name}.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # before exec: dataclasses and pickling look it up
+    spec.loader.exec_module(module)
+    return module
+
+
+# Settings of the two modes. PPO: (warm-up steps, measured steps per repeat, repeats, n_steps;
+# None is SB3's default of 2048).
+MODES: dict[str, dict[str, Any]] = {
+    "full": {
+        "controller_repeats": 5,
+        "env_steps": 300,
+        "env_repeats": 7,
+        "evaluate_seconds": 4.0,
+        "evaluate_repeats": 3,
+        "evolve_repeats": 5,
+        "ppo": (2048, 4096, 3, None),
+    },
+    "quick": {
+        "controller_repeats": 2,
+        "env_steps": 100,
+        "env_repeats": 2,
+        "evaluate_seconds": 1.0,
+        "evaluate_repeats": 1,
+        "evolve_repeats": 1,
+        "ppo": (256, 512, 1, 256),
+    },
+}
+
+
+# --- the machine --------------------------------------------------------------------------
+
+
+def cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.lower().startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def version(dist: str) -> str:
+    try:
+        return importlib.metadata.version(dist)
+    except importlib.metadata.PackageNotFoundError:
+        return "not installed"
+
+
+def code_version() -> str:
+    """The git commit measured, and whether the working tree had uncommitted changes."""
+    import subprocess
+
+    try:
+        git = ["git", "-C", str(HERE.parent)]
+        sha = subprocess.run(
+            [*git, "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True
+        ).stdout.strip()
+        dirty = subprocess.run(
+            [*git, "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown (no git)"
+    return f"{sha} + uncommitted changes" if dirty else sha
+
+
+def machine() -> dict[str, Any]:
+    return {
+        "code": code_version(),
+        "cpu": cpu_model(),
+        "cpu_count": os.cpu_count(),
+        "platform": platform.platform(),
+        "python": platform.python_version(),
+        "numpy": version("numpy"),
+        "mujoco": version("mujoco"),
+        "gymnasium": version("gymnasium"),
+        "torch": version("torch"),
+        "stable-baselines3": version("stable-baselines3"),
+    }
+
+
+def machine_cpu() -> tuple[float, float, float] | None:
+    """(busy, steal, total) CPU seconds of the whole machine since boot, from /proc/stat."""
+    try:
+        fields = Path("/proc/stat").read_text().splitlines()[0].split()[1:]
+    except (OSError, IndexError):
+        return None
+    v = [int(x) for x in fields] + [0] * 8
+    hz = os.sysconf("SC_CLK_TCK")
+    user, nice, system, idle, iowait, irq, softirq, steal = v[:8]
+    busy = user + nice + system + irq + softirq
+    return busy / hz, steal / hz, (busy + idle + iowait + steal) / hz
+
+
+def descendants_cpu() -> float:
+    """CPU seconds of this process's live descendants (the evolution's forkserver and its
+    workers) with the children they reaped, from /proc; 0 where /proc is missing."""
+    hz = os.sysconf("SC_CLK_TCK")
+    parent, times = {}, {}
+    for d in Path("/proc").glob("[0-9]*"):
+        try:
+            text = (d / "stat").read_text()
+        except OSError:
+            continue
+        rest = text[text.rfind(")") + 2 :].split()
+        parent[int(d.name)] = int(rest[1])
+        times[int(d.name)] = sum(int(x) for x in rest[11:15]) / hz  # utime stime cutime cstime
+    total, me = 0.0, os.getpid()
+    for pid in parent:
+        p, seen = parent[pid], 0
+        while p > 1 and p != me and seen < 64:
+            p, seen = parent.get(p, 0), seen + 1
+        if p == me:
+            total += times[pid]
+    return total
+
+
+def own_cpu() -> float:
+    """CPU seconds of this process, its reaped children and its live descendants (a reaped
+    process's time is in its parent's, so nothing counts twice)."""
+    t = os.times()
+    return t.user + t.system + t.children_user + t.children_system + descendants_cpu()
+
+
+class Section:
+    """Times a section and the CPU that other processes used meanwhile: the machine's busy
+    time minus this process's and its descendants' (:func:`own_cpu`)."""
+
+    def __init__(self, name: str, log: dict[str, dict[str, float]]):
+        self.name, self.log = name, log
+
+    def __enter__(self) -> Section:
+        print(f"... {self.name}", file=sys.stderr, flush=True)
+        self.t, self.own, self.cpu = time.perf_counter(), own_cpu(), machine_cpu()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        wall = time.perf_counter() - self.t
+        entry = {"wall_s": wall, "own_cpu_s": own_cpu() - self.own}
+        cpu = machine_cpu()
+        if cpu is not None and self.cpu is not None:
+            entry["machine_busy_s"] = cpu[0] - self.cpu[0]
+            entry["steal_s"] = cpu[1] - self.cpu[1]
+            entry["others_cpu_s"] = max(0.0, entry["machine_busy_s"] - entry["own_cpu_s"])
+        self.log[self.name] = entry
+
+
+# --- the measurements ---------------------------------------------------------------------
+
+
+def controller_figures(repeats: int) -> dict[str, float]:
+    bc = load_bench("bench_controller")
+    out = {}
+    for batch in (1, 1024):
+        dt = bc.time_step(batch, True, repeats)  # best block of `repeats`
+        out[f"controller_b{batch}_us_per_step"] = dt * 1e6
+        out[f"controller_b{batch}_us_per_row"] = dt * 1e6 / batch
+    return out
+
+
+def env_figures(steps: int, repeats: int) -> dict[str, float]:
+    be = load_bench("bench_env")
+    r = be.bench("AmosWD06-v0", steps, repeats)  # per-step medians, median of blocks
+    return {
+        "env_step_gym_make_us": 1e6 / r["wrapped_step_per_s"],
+        "env_step_bare_us": r["env_us"],
+        "raw_mj_step_us": r["raw_us"],
+    }
+
+
+def evaluate_figures(seconds: float, repeats: int) -> dict[str, float]:
+    bv = load_bench("bench_evaluate")
+    t = bv.TASKS["walking"]
+    task = bv.Task(t.env_id, seconds, t.controller, t.objective, t.env_kwargs)
+    raw = [bv.raw_rates(task) for _ in range(repeats)]
+    return {
+        "evaluate_1_thread_steps_per_s": bv.best(lambda: bv.evaluate_rate(task, 1), repeats),
+        "evaluate_2_threads_steps_per_s": bv.best(lambda: bv.evaluate_rate(task, 2), repeats),
+        "raw_1_thread_1_mjdata_steps_per_s": max(r[0] for r in raw),
+        "raw_1_thread_steps_per_s": max(r[1] for r in raw),
+        "raw_2_threads_steps_per_s": max(r[2] for r in raw),
+    }
+
+
+def evolve_figures(repeats: int) -> dict[str, float]:
+    bo = load_bench("bench_evolve")
+    out = {}
+    for workers in (1, 2):
+        evals, steps = bo.toolkit(bo.ProcessBackend(workers), repeats)
+        out[f"evolve_{workers}_workers_evals_per_s"] = evals
+        out[f"evolve_{workers}_workers_steps_per_s"] = steps
+    return out
+
+
+def ppo_rate(env_id: str, warmup: int, steps: int, repeats: int, n_steps: int | None) -> dict:
+    """PPO ``learn`` environment steps per second (median of ``repeats``), and the share of the
+    time spent in the updates (``train``)."""
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.env_util import make_vec_env
+
+    torch.set_num_threads(1)
+    env = make_vec_env(env_id, n_envs=1, seed=0)  # a DummyVecEnv of one Monitor-wrapped env
+    kwargs = {} if n_steps is None else {"n_steps": n_steps}
+    model = PPO("MlpPolicy", env, seed=0, device="cpu", verbose=0, **kwargs)
+    spent = {"train": 0.0}
+    train = model.train
+
+    def timed_train() -> None:
+        t = time.perf_counter()
+        train()
+        spent["train"] += time.perf_counter() - t
+
+    model.train = timed_train  # type: ignore[method-assign]
+    model.learn(warmup)
+    rates, shares = [], []
+    for _ in range(repeats):
+        spent["train"] = 0.0
+        t = time.perf_counter()
+        model.learn(steps, reset_num_timesteps=True)
+        dt = time.perf_counter() - t
+        rates.append(model.num_timesteps / dt)
+        shares.append(spent["train"] / dt)
+    env.close()
+    return {"steps_per_s": statistics.median(rates), "train_share": statistics.median(shares)}
+
+
+def ppo_figures(warmup: int, steps: int, repeats: int, n_steps: int | None) -> tuple[dict, dict]:
+    import amos_gym  # noqa: F401  (registers the ids)
+
+    out, skipped = {}, {}
+    for key, env_id in (("amos", "AmosWD06-v0"), ("ant", "Ant-v5")):
+        try:
+            import gymnasium as gym
+
+            gym.make(env_id).close()
+        except Exception as e:  # Ant-v5 needs gymnasium[mujoco]
+            skipped[f"ppo_{key}"] = f"gym.make({env_id!r}) failed: {type(e).__name__}: {e}"
+            print(f"(PPO on {env_id} skipped: {skipped[f'ppo_{key}']})", file=sys.stderr)
+            continue
+        r = ppo_rate(env_id, warmup, steps, repeats, n_steps)
+        out[f"ppo_{key}_steps_per_s"] = r["steps_per_s"]
+        out[f"ppo_{key}_train_share"] = r["train_share"]
+    return out, skipped
+
+
+# --- the report ---------------------------------------------------------------------------
+
+
+def ratios(f: dict[str, float]) -> dict[str, float]:
+    pairs = {
+        "controller_b1024_per_row_over_b1": (
+            "controller_b1024_us_per_row",
+            "controller_b1_us_per_row",
+        ),
+        "env_step_gym_make_over_raw": ("env_step_gym_make_us", "raw_mj_step_us"),
+        "env_step_bare_over_raw": ("env_step_bare_us", "raw_mj_step_us"),
+        "evaluate_1_thread_over_raw_1_thread": (
+            "evaluate_1_thread_steps_per_s",
+            "raw_1_thread_steps_per_s",
+        ),
+        "evaluate_2_threads_over_raw_2_threads": (
+            "evaluate_2_threads_steps_per_s",
+            "raw_2_threads_steps_per_s",
+        ),
+        "evaluate_2_threads_over_1_thread": (
+            "evaluate_2_threads_steps_per_s",
+            "evaluate_1_thread_steps_per_s",
+        ),
+        "raw_2_threads_over_1_thread": ("raw_2_threads_steps_per_s", "raw_1_thread_steps_per_s"),
+        "evolve_2_workers_over_1_worker": (
+            "evolve_2_workers_evals_per_s",
+            "evolve_1_workers_evals_per_s",
+        ),
+        "ppo_amos_over_ant": ("ppo_amos_steps_per_s", "ppo_ant_steps_per_s"),
+    }
+    return {k: f[a] / f[b] for k, (a, b) in pairs.items() if a in f and b in f}
+
+
+# name -> (label, unit, statistic)
+ROWS: dict[str, tuple[str, str, str]] = {
+    "controller_b1_us_per_step": ("controller, batch 1, per step", "us", "best block"),
+    "controller_b1_us_per_row": ("controller, batch 1, per row", "us", "best block"),
+    "controller_b1024_us_per_step": ("controller, batch 1024, per step", "us", "best block"),
+    "controller_b1024_us_per_row": ("controller, batch 1024, per row", "us", "best block"),
+    "env_step_gym_make_us": ('`gym.make("AmosWD06-v0")` env.step', "us", "median"),
+    "env_step_bare_us": ("bare env (`env.unwrapped`) env.step", "us", "median"),
+    "raw_mj_step_us": ("raw `mj_step` x frame_skip, same model", "us", "median"),
+    "evaluate_1_thread_steps_per_s": ("`evaluate`, 1 thread", "steps/s", "best"),
+    "evaluate_2_threads_steps_per_s": ("`evaluate`, 2 threads", "steps/s", "best"),
+    "raw_1_thread_1_mjdata_steps_per_s": ("raw physics, 1 thread, 1 MjData", "steps/s", "best"),
+    "raw_1_thread_steps_per_s": ("raw physics, 1 thread, 64 MjData", "steps/s", "best"),
+    "raw_2_threads_steps_per_s": ("raw physics, 2 threads, 64 MjData", "steps/s", "best"),
+    "evolve_1_workers_evals_per_s": ("evolution, 1 worker", "evals/s", "median"),
+    "evolve_2_workers_evals_per_s": ("evolution, 2 workers", "evals/s", "median"),
+    "evolve_1_workers_steps_per_s": ("evolution, 1 worker", "steps/s", "median"),
+    "evolve_2_workers_steps_per_s": ("evolution, 2 workers", "steps/s", "median"),
+    "ppo_amos_steps_per_s": ("PPO learn, AmosWD06-v0", "steps/s", "median"),
+    "ppo_ant_steps_per_s": ("PPO learn, Ant-v5", "steps/s", "median"),
+    "ppo_amos_train_share": ("PPO, AmosWD06-v0: share of time in updates", "", "median"),
+    "ppo_ant_train_share": ("PPO, Ant-v5: share of time in updates", "", "median"),
+}
+
+
+def fmt(x: float) -> str:
+    if x >= 100:
+        return f"{x:,.0f}"
+    if x >= 10:
+        return f"{x:.1f}"
+    return f"{x:.3g}"
+
+
+def render(report: dict[str, Any]) -> str:
+    m, s, f, r = report["machine"], report["settings"], report["figures"], report["ratios"]
+    lines = [
+        "| measurement | value | unit | statistic |",
+        "|---|---:|---|---|",
+    ]
+    for key, (label, unit, stat) in ROWS.items():
+        if key not in f:
+            continue
+        if key.startswith("controller_"):
+            detail = f"of {s['controller_repeats']} blocks"
+        elif key.startswith(("env_", "raw_mj")):
+            detail = f"of {s['env_repeats']} blocks of {s['env_steps']} steps"
+        elif key.startswith(("evaluate_", "raw_")):
+            detail = f"of {s['evaluate_repeats']} runs"
+        elif key.startswith("evolve_"):
+            detail = f"of {s['evolve_repeats']} generations"
+        else:
+            detail = f"of {s['ppo'][2]} x {s['ppo'][1]} steps"
+        lines.append(f"| {label} | {fmt(f[key])} | {unit} | {stat} {detail} |")
+    lines += ["", "| ratio | value |", "|---|---:|"]
+    lines += [f"| {k} | {v:.3f} |" for k, v in r.items()]
+    for k, why in report["skipped"].items():
+        lines.append(f"\n{k} skipped: {why}")
+    load = report["load"]
+    c = report["contention"]
+    lines += [
+        "",
+        f"machine: {m['cpu']}, os.cpu_count() = {m['cpu_count']}, {m['platform']}",
+        f"python {m['python']}, numpy {m['numpy']}, mujoco {m['mujoco']}, gymnasium "
+        f"{m['gymnasium']}, torch {m['torch']}, stable-baselines3 {m['stable-baselines3']}",
+        f"code: git {m['code']}",
+        f"load average (1, 5, 15 min): before {load['before']}, after {load['after']}",
+    ]
+    if c:
+        lines.append(
+            f"other processes' CPU during the measurements: {c['others_cpu_s']:.1f} s "
+            f"in {c['wall_s']:.1f} s ({c['others_cores']:.2f} cores on average); "
+            f"steal {c['steal_s']:.1f} s"
+        )
+        per = ", ".join(
+            f"{k} {e['others_cpu_s'] / e['wall_s']:.2f}"
+            for k, e in report["sections"].items()
+            if "others_cpu_s" in e
+        )
+        lines.append(f"other processes' cores on average, per section: {per}")
+        busy = [
+            k for k, e in report["sections"].items() if e.get("others_cpu_s", 0) > 0.2 * e["wall_s"]
+        ]
+        if busy:
+            lines.append(
+                f"WARNING: other processes used more than 0.2 cores during {', '.join(busy)}: "
+                "those figures are contended (rerun on a quiet machine)"
+            )
+    ppo_n = s["ppo"][3] or "default (2048)"
+    lines.append(
+        f"mode: {s['mode']}; evaluate: 64 candidates x 1 seed x {s['evaluate_seconds']} s of "
+        f"AmosWD06-v0 forward walking; evolution: CMA-ES popsize 16, 4 s episodes; PPO n_steps "
+        f"{ppo_n}, warm-up {s['ppo'][0]} steps; took {report['wall_s']:.0f} s"
+    )
+    return "\n".join(lines)
+
+
+def check_figures(report: dict[str, Any]) -> list[str]:
+    """Names of figures or ratios that are not positive finite numbers."""
+    values = {**report["figures"], **report["ratios"]}
+    return [k for k, v in values.items() if not (math.isfinite(v) and v > 0)]
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="short measurements (a smoke test)")
+    ap.add_argument("--json", type=Path, default=None, help="write every figure as JSON here")
+    args = ap.parse_args(argv)
+    mode = "quick" if args.quick else "full"
+    s = {"mode": mode, **MODES[mode]}
+    t0 = time.perf_counter()
+    load_before = [round(x, 2) for x in os.getloadavg()]
+    sections: dict[str, dict[str, float]] = {}
+    figures: dict[str, float] = {}
+    with Section("controller", sections):
+        figures |= controller_figures(s["controller_repeats"])
+    with Section("env.step", sections):
+        figures |= env_figures(s["env_steps"], s["env_repeats"])
+    with Section("evaluate", sections):
+        figures |= evaluate_figures(s["evaluate_seconds"], s["evaluate_repeats"])
+    with Section("evolution", sections):
+        figures |= evolve_figures(s["evolve_repeats"])
+    with Section("ppo", sections):
+        ppo, skipped = ppo_figures(*s["ppo"])
+        figures |= ppo
+    counted = [e for e in sections.values() if "others_cpu_s" in e]
+    contention: dict[str, float] = {}
+    if counted:
+        wall = sum(e["wall_s"] for e in counted)
+        others = sum(e["others_cpu_s"] for e in counted)
+        contention = {
+            "wall_s": wall,
+            "others_cpu_s": others,
+            "others_cores": others / wall,
+            "steal_s": sum(e["steal_s"] for e in counted),
+        }
+    report = {
+        "machine": machine(),
+        "settings": s,
+        "figures": figures,
+        "ratios": ratios(figures),
+        "skipped": skipped,
+        "load": {"before": load_before, "after": [round(x, 2) for x in os.getloadavg()]},
+        "contention": contention,
+        "sections": sections,
+        "wall_s": time.perf_counter() - t0,
+    }
+    print(render(report))
+    if args.json is not None:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps(report, indent=2) + "\n")
+    bad = check_figures(report)
+    if bad:
+        print(f"not positive finite: {', '.join(bad)}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
