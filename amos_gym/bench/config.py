@@ -131,6 +131,11 @@ def _contender(name: str, data: Any, tasks: Mapping[str, Any], root: Path) -> di
     if c["kind"] in EVOLUTION:
         _int(c["popsize"], f"{w}.popsize", 2)
     if c["kind"] in RL:
+        import importlib.util
+
+        for pkg in ("stable_baselines3", "torch"):
+            if importlib.util.find_spec(pkg) is None:
+                raise ConfigError(f"{w}.kind: {c['kind']} needs {pkg}: pip install 'amos-gym[rl]'")
         if not c["hyperparams"]:
             raise ConfigError(f"{w}.hyperparams: an RL Zoo hyperparameter file is needed")
         path = (root / c["hyperparams"]).resolve()
