@@ -141,7 +141,11 @@ def _contender(name: str, data: Any, tasks: Mapping[str, Any], root: Path) -> di
         path = (root / c["hyperparams"]).resolve()
         if not path.is_file():
             raise ConfigError(f"{w}.hyperparams: file {c['hyperparams']!r} not found")
-        c["hyperparams"] = str(path)
+        # relative to the working directory when under it: no machine path in a results folder
+        try:
+            c["hyperparams"] = str(path.relative_to(Path.cwd().resolve()))
+        except ValueError:
+            c["hyperparams"] = str(path)
         from amos_gym.bench import zoo
 
         for t in c["tasks"]:
