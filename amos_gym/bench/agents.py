@@ -22,22 +22,11 @@ from typing import Any
 
 import numpy as np
 
+from amos_gym.bench.atomic import replace, write_json
 from amos_gym.bench.residual import SCALE, ResidualPolicy, ResidualWrapper, make_controller
 from amos_gym.bench.zoo import Hyperparams
 
 CHECKPOINT = "checkpoint"
-
-
-def _replace(tmp: Path, path: Path) -> None:
-    with open(tmp, "rb") as f:
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
-
-
-def _write_json(path: Path, data: dict[str, Any]) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(data, indent=1))
-    _replace(tmp, path)
 
 
 def _make_venv(hp: Hyperparams, env_kwargs: dict[str, Any], steps: int, seed: int, monitor: Path):
@@ -111,7 +100,7 @@ def train(
             os.replace(ck / name, out / name)
     result = {"env_steps": int(model.num_timesteps), "wall_time": round(wall, 3),
               "segments": segment + 1, "seed": seed}  # fmt: skip
-    _write_json(done, result)
+    write_json(done, result)
     (ck / "replay_buffer.pkl").unlink(missing_ok=True)  # large; the run is over
     return result
 
@@ -121,14 +110,14 @@ def _checkpoint(model: Any, venv: Any, ck: Path, wall: float, segments: int) -> 
     from stable_baselines3.common.vec_env import VecNormalize
 
     model.save(ck / "model.tmp.zip")
-    _replace(ck / "model.tmp.zip", ck / "model.zip")
+    replace(ck / "model.tmp.zip", ck / "model.zip")
     if hasattr(model, "replay_buffer") and model.replay_buffer is not None:
         model.save_replay_buffer(ck / "replay_buffer.tmp.pkl")
-        _replace(ck / "replay_buffer.tmp.pkl", ck / "replay_buffer.pkl")
+        replace(ck / "replay_buffer.tmp.pkl", ck / "replay_buffer.pkl")
     if isinstance(venv, VecNormalize):
         venv.save(ck / "vecnormalize.tmp.pkl")
-        _replace(ck / "vecnormalize.tmp.pkl", ck / "vecnormalize.pkl")
-    _write_json(ck / "state.json", {"env_steps": int(model.num_timesteps),
+        replace(ck / "vecnormalize.tmp.pkl", ck / "vecnormalize.pkl")
+    write_json(ck / "state.json", {"env_steps": int(model.num_timesteps),
                                     "wall_time": round(wall, 3), "segments": segments})  # fmt: skip
 
 

@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from amos_gym.bench import suite
+from amos_gym.bench.atomic import write_json
 
 #: Table columns: metric -> (heading, scale, format).
 COLUMNS: dict[str, tuple[str, float, str]] = {
@@ -80,9 +81,7 @@ def log_start(out: str | Path, command: str | None) -> None:
     now = datetime.datetime.now(datetime.timezone.utc)  # datetime.UTC needs 3.11
     starts.append({"time": now.isoformat(timespec="seconds"),
                    "command": command, "code_version": code_version()})  # fmt: skip
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(starts, indent=1))
-    os.replace(tmp, path)
+    write_json(path, starts)
 
 
 # ---------------------------------------------------------------------------- aggregation
@@ -370,7 +369,7 @@ def write(cfg: Mapping[str, Any], out: str | Path, command: str | None = None) -
         "curves": cur,
         "jobs": recs,
     }
-    (out / "results.json").write_text(json.dumps(results))  # compact: every episode is in it
+    write_json(out / "results.json", results, indent=None)  # compact: every episode is in it
     md = [f"# Benchmark `{cfg['name']}` (profile {cfg['profile']})", ""]
     if results["command"]:
         md += [f"Command: `{results['command']}`", ""]

@@ -17,7 +17,6 @@ or RL training folders), ``eval/...``, then the report (:mod:`.report`).
 from __future__ import annotations
 
 import json
-import os
 import time
 import traceback
 from collections.abc import Callable
@@ -30,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from amos_gym.bench import config as C
+from amos_gym.bench.atomic import write_json
 from amos_gym.bench.conditions import conditions, key
 
 #: Metrics kept per episode (names of :data:`amos_gym.rollout.metrics.METRICS`).
@@ -65,13 +65,6 @@ def jobs(cfg: dict[str, Any]) -> list[Job]:
             seeds = [None] if c["kind"] == "paper" else cfg["train_seeds"]
             out += [Job(t, cname, s) for s in seeds]
     return sorted(out, key=lambda j: order[cfg["contenders"][j.contender]["kind"]])
-
-
-def _atomic_json(path: Path, data: Any) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(data, indent=1))
-    os.replace(tmp, path)
 
 
 # ---------------------------------------------------------------------------- tasks
@@ -244,7 +237,7 @@ def run_job(cfg: dict[str, Any], out: str | Path, job: Job) -> dict[str, Any]:
             }
         record["conditions"][name] = done[k]
     record["eval_wall_time"] = round(time.perf_counter() - t0, 3)
-    _atomic_json(path, record)
+    write_json(path, record)
     return record
 
 
