@@ -302,3 +302,21 @@ def test_shipped_quick_profile_runs_every_job(tmp_path: Path) -> None:
         assert nominal["seeds"] == list(range(10_000, 10_010))
         if rec["task"] == "wd06_obstacles":
             assert nominal["arena_seeds"] == list(range(20_000, 20_010))
+
+
+def test_amos_bench_command_errors_name_the_problem(tmp_path: Path, capsys) -> None:
+    from amos_gym.cli import main
+
+    assert main(["bench"]) == 2
+    assert "give a CONFIG.yaml" in capsys.readouterr().err
+    assert main(["bench", "--resume", str(tmp_path)]) == 2
+    assert "holds no benchmark run (config.yaml)" in capsys.readouterr().err
+    cfg = str(REPO / "configs" / "bench_quick.yaml")
+    assert main(["bench", cfg, "--resume", str(tmp_path)]) == 2
+    assert "--resume takes the folder's own config" in capsys.readouterr().err
+    assert main(["bench", cfg, "--out", str(tmp_path / "x"), "--workers", "0"]) == 2
+    assert "--workers must be >= 1" in capsys.readouterr().err
+    assert not (tmp_path / "x").exists()  # nothing written for a refused command
+    (tmp_path / "bad.yaml").write_text("name: x\nbudget: -5\n")
+    assert main(["bench", str(tmp_path / "bad.yaml")]) == 2
+    assert "budget: must be an integer >= 1" in capsys.readouterr().err

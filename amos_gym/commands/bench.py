@@ -33,6 +33,8 @@ def run(args: argparse.Namespace) -> int:
 
     command = "amos bench " + shlex.join(sys.argv[2:]) if sys.argv[1:2] == ["bench"] else None
     try:
+        if args.workers is not None and args.workers < 1:
+            raise ConfigError(f"--workers must be >= 1, got {args.workers}")
         if args.resume:
             if args.config or args.profile:
                 raise ConfigError("--resume takes the folder's own config; drop CONFIG/--profile")
@@ -50,8 +52,6 @@ def run(args: argparse.Namespace) -> int:
             out.mkdir(parents=True, exist_ok=True)
             (out / "config.yaml").write_text(dump(cfg))
         if args.workers is not None:
-            if args.workers < 1:
-                raise ConfigError(f"--workers must be >= 1, got {args.workers}")
             cfg["workers"] = args.workers
     except ConfigError as e:
         print(f"amos bench: error: {e}", file=sys.stderr)
