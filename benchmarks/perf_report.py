@@ -86,16 +86,6 @@ MODES: dict[str, dict[str, Any]] = {
 # --- the machine --------------------------------------------------------------------------
 
 
-def cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.lower().startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
-
-
 def version(dist: str) -> str:
     try:
         return importlib.metadata.version(dist)
@@ -103,27 +93,9 @@ def version(dist: str) -> str:
         return "not installed"
 
 
-def code_version() -> str:
-    """The git commit measured, and whether the working tree had uncommitted changes."""
-    import subprocess
-
-    try:
-        git = ["git", "-C", str(HERE.parent)]
-        sha = subprocess.run(
-            [*git, "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True
-        ).stdout.strip()
-        dirty = subprocess.run(
-            [*git, "status", "--porcelain", "--untracked-files=no"],
-            capture_output=True,
-            text=True,
-            check=True,
-        ).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown (no git)"
-    return f"{sha} + uncommitted changes" if dirty else sha
-
-
 def machine() -> dict[str, Any]:
+    from amos_gym.bench.report import code_version, cpu_model
+
     return {
         "code": code_version(),
         "cpu": cpu_model(),

@@ -35,18 +35,25 @@ COLUMNS: dict[str, tuple[str, float, str]] = {
 }
 
 
-def machine() -> dict[str, Any]:
-    """The machine and library versions a run used."""
-    cpu = platform.processor()
+def cpu_model() -> str:
+    """The CPU's model name (``/proc/cpuinfo``, else what ``platform`` knows)."""
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
+            if line.lower().startswith("model name"):
+                return line.split(":", 1)[1].strip()
     except OSError:
         pass
-    out: dict[str, Any] = {"cpu": cpu, "cores": os.cpu_count(), "system": platform.system(),
-                           "python": platform.python_version()}  # fmt: skip
+    return platform.processor() or platform.machine()
+
+
+def machine() -> dict[str, Any]:
+    """The machine and library versions a run used."""
+    out: dict[str, Any] = {
+        "cpu": cpu_model(),
+        "cores": os.cpu_count(),
+        "system": platform.system(),
+        "python": platform.python_version(),
+    }
     for pkg in ("amos-gym", "numpy", "mujoco", "gymnasium", "stable-baselines3", "torch", "cma"):
         try:
             out[pkg] = metadata.version(pkg)
