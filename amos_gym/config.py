@@ -1,0 +1,134 @@
+"""The one config layer of ``amos evolve`` and ``amos bench``: YAML into pydantic v2 models.
+
+A config is a pydantic model whose every section forbids unknown keys (:class:`StrictModel`).
+:func:`load_yaml` reads a file (safe loader; an empty file or one that is not a mapping is an
+error), :func:`apply_overrides` merges ``--set KEY=VALUE`` items (dotted keys, values read as
+YAML, so ``--set strategy.popsize=16`` is an int) and :func:`validate` turns pydantic's errors
+into one :class:`ConfigError` whose lines start with the dotted path of the key
+(``strategy.sigma0: Input should be greater than 0``). ``Model.model_json_schema()`` is the
+schema that the docs show.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any, TypeVar
+
+import yaml
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+
+class ConfigError(ValueError):
+    """A config problem; each line starts with the dotted path of the key."""
+
+
+class StrictModel(BaseModel):
+    """A config section: unknown keys are errors, values are validated on assignment too."""
+
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, frozen=False)
+
+
+M = TypeVar("M", bound=BaseModel)
+
+
+def _path(loc: Sequence[Any]) -> str:
+    # pydantic adds the tag of a discriminated union or a function validator to loc: drop it
+    parts = [str(p) for p in loc if not (isinstance(p, str) and p.startswith("function-"))]
+    return ".".join(parts) or "config"
+
+
+def _message(e: Mapping[str, Any]) -> str:
+    msg = str(e["msg"])
+    if e["type"] == "extra_forbidden":
+        return "unknown key"
+    return msg.removeprefix("Value error, ")
+
+
+def validate(model: type[M], data: Mapping[str, Any], where: str = "") -> M:
+    """``model`` from ``data``, or a :class:`ConfigError` naming every bad key's dotted path
+    (prefixed by ``where``), with the valid keys of a section that got an unknown one."""
+    try:
+        return model.model_validate(dict(data))
+    except ValidationError as err:
+        lines = []
+        for e in err.errors():
+            loc = [where, *e["loc"]] if where else list(e["loc"])
+            line = f"{_path(loc)}: {_message(e)}"
+            if e["type"] == "extra_forbidden":
+                section = _section(model, e["loc"][:-1])
+                if section is not None:
+                    line += f" (valid: {', '.join(section.model_fields)})"
+            lines.append(line)
+        raise ConfigError("\n".join(dict.fromkeys(lines))) from None
+
+
+def _section(model: type[BaseModel], loc: Sequence[Any]) -> type[BaseModel] | None:
+    """The model class of the section at ``loc`` (None where it is not a plain model field)."""
+    cur: Any = model
+    for key in loc:
+        field = getattr(cur, "model_fields", {}).get(key)
+        if field is None:
+            return None
+        cur = field.annotation
+    return cur if isinstance(cur, type) and issubclass(cur, BaseModel) else None
+
+
+def load_yaml(path: str | Path) -> dict[str, Any]:
+    """A YAML file's top-level mapping; a missing, unreadable, empty or non-mapping file is a
+    :class:`ConfigError` naming the file."""
+    p = Path(path)
+    if not p.is_file():
+        raise ConfigError(f"config file {str(path)!r} not found")
+    try:
+        data = yaml.safe_load(p.read_text())
+    except yaml.YAMLError as e:
+        raise ConfigError(f"{path}: not valid YAML ({e})") from None
+    if data is None:
+        raise ConfigError(f"{path}: the config file is empty")
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"{path}: must be a mapping of settings, got {type(data).__name__}")
+    return dict(data)
+
+
+def parse_override(item: str) -> tuple[list[str], Any]:
+    """``a.b=value`` -> (["a", "b"], value read as YAML)."""
+    key, sep, raw = item.partition("=")
+    if not sep or not key.strip():
+        raise ConfigError(f"--set {item!r}: expected KEY=VALUE")
+    try:
+        value = yaml.safe_load(raw)
+    except yaml.YAMLError as e:
+        raise ConfigError(f"--set {item!r}: the value is not valid YAML ({e})") from None
+    return key.strip().split("."), value
+
+
+def merge(base: Mapping[str, Any], data: Mapping[str, Any]) -> dict[str, Any]:
+    """A deep copy of ``base`` with ``data`` merged in (mappings key by key, the rest
+    replaced)."""
+    out = copy.deepcopy(dict(base))
+    for k, v in data.items():
+        if isinstance(out.get(k), Mapping) and isinstance(v, Mapping):
+            out[k] = merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def apply_overrides(data: Mapping[str, Any], overrides: Sequence[str]) -> dict[str, Any]:
+    """``data`` with every ``--set KEY=VALUE`` item merged in, in order."""
+    out = dict(data)
+    for item in overrides:
+        keys, value = parse_override(item)
+        nested: Any = value
+        for k in reversed(keys):
+            nested = {k: nested}
+        out = merge(out, nested)
+    return out
+
+
+def dump(model: BaseModel | Mapping[str, Any]) -> str:
+    """YAML of a config (model fields in declaration order)."""
+    data = model.model_dump(mode="json") if isinstance(model, BaseModel) else dict(model)
+    return yaml.safe_dump(data, sort_keys=False)
