@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 
 import gymnasium as gym
 import numpy as np
@@ -286,10 +286,6 @@ def to_markdown(rows: list[BehaviourRow]) -> str:
             f"{r.alternation:.2f} | {rt} | {verdict} |"
         )
     return "\n".join(lines) + "\n"
-
-
-def as_dicts(rows: list[BehaviourRow]) -> list[dict]:
-    return [asdict(r) for r in rows]
 
 
 def input_plane(

@@ -173,9 +173,6 @@ class Network:
             raise ValueError(f"malformed network data: {e!r}") from None
         return net
 
-    def module_names(self, module: str) -> list[str]:
-        return [n.name for n in self.neurons.values() if n.module == module]
-
     def params_used(self) -> set[str]:
         refs: list[Ref] = [n.bias for n in self.neurons.values()]
         refs += [s.weight for s in self.synapses.values()]
