@@ -12,7 +12,7 @@ from collections.abc import Sequence
 
 from amos_gym.experiments.behaviour import BehaviourRow, behaviour_table, curve_rows, to_markdown
 from amos_gym.experiments.reactive_escape import PAPER_NORMAL_SPEED
-from amos_gym.experiments.version import code_version
+from amos_gym.records import code_version
 from amos_gym.robots import get_robot
 
 COMMAND = "python -m amos_gym.experiments.behaviour_doc > docs/behaviour_table.md"

@@ -24,7 +24,7 @@ import numpy as np
 from amos_gym.contract import CONTROL_DT
 from amos_gym.experiments import reactive_scenes as rs
 from amos_gym.experiments.reactive_obstacles import make_policy
-from amos_gym.experiments.version import code_version
+from amos_gym.records import code_version
 from amos_gym.rollout import run_episode
 
 COMMAND = "python -m amos_gym.experiments.fig25_sweep --markdown > docs/fig25_sweep.md"

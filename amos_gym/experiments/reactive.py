@@ -8,7 +8,8 @@ The experiments (each measured once, each episode through :mod:`amos_gym.rollout
 - obstacle avoidance in seeded arenas (Sects. 6.2, 7.3): :mod:`.reactive_obstacles`;
 - the scripted scenes of Figs. 23-25 and the gap trap: :mod:`.reactive_scenes`.
 
-:func:`run_all` runs them all into a :class:`Report`; :mod:`.reactive_report` writes it.
+:func:`run_all` runs them all into a :class:`~.reactive_report.Report`, which
+:mod:`.reactive_report` writes (it imports nothing from here).
 ``python -m amos_gym.experiments.reactive --markdown > docs/reactive_results.md`` regenerates
 the document.
 """
@@ -19,17 +20,16 @@ import argparse
 import sys
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, field
 
 from amos_gym.experiments import presets
 from amos_gym.experiments import reactive_obstacles as ro
 from amos_gym.experiments import reactive_scenes as rs
 from amos_gym.experiments.reactive_escape import (
     SHORT_APPROACH_TIME,
-    EscapeResult,
     escape_trial,
 )
-from amos_gym.experiments.reactive_reflex import ReflexResult, reflex_trial
+from amos_gym.experiments.reactive_reflex import reflex_trial
+from amos_gym.experiments.reactive_report import COMMAND, Report, markdown, summary_table
 
 #: Robots of the reflex and escape trials and of the arena table.
 ROBOTS = ("wd06", "wd08")
@@ -38,27 +38,6 @@ TRIAL_SEEDS = (0, 1, 2)
 #: Variants of the scripted scenes and of the gap trap (``persistent`` added there).
 SCENE_VARIANTS = ("paper", "np4_bias")
 GAP_CONTROLLERS = ("paper", "np4_bias", ro.PERSISTENT)
-
-
-@dataclass
-class Report:
-    """Everything :func:`amos_gym.experiments.reactive_report.markdown` writes."""
-
-    noise: float
-    seconds: float
-    seeds: tuple[int, ...]  # development arenas
-    heldout: tuple[int, ...]  # held-out arenas (may be empty)
-    trial_seeds: tuple[int, ...]
-    levels: dict[str, ro.SwitchLevels]  # per variant
-    reflex: list[ReflexResult]
-    escape: list[EscapeResult]
-    escape_short: list[EscapeResult]
-    arenas: list[ro.ArenaRun]  # evaluate: variants x development arenas x noise x robots
-    heldout_arenas: list[ro.ArenaRun]  # evaluate: the same on the held-out arenas (wd06)
-    switch_runs: list[ro.ArenaRun]  # run_episode: signals, switches (wd06, development arenas)
-    scenes: list[rs.SceneResult]
-    gap: list[rs.GapResult]
-    wall_time: dict[str, float] = field(default_factory=dict)
 
 
 def _log(msg: str) -> None:
@@ -133,8 +112,6 @@ def run_all(
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    from amos_gym.experiments.reactive_report import COMMAND, markdown, summary_table
-
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--markdown", action="store_true", help="print docs/reactive_results.md")
     ap.add_argument("--quick", action="store_true", help="3 arenas x 40 s, 1 seed (a smoke run)")

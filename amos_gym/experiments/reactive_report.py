@@ -1,4 +1,5 @@
-"""``docs/reactive_results.md``: the tables and claims of a :class:`~.reactive.Report`.
+"""``docs/reactive_results.md``: the tables and claims of a :class:`Report`
+(what :func:`.reactive.run_all` measured).
 
 Every number is taken from the runs, the env defaults or the module constants; none is typed
 into the text.
@@ -9,6 +10,7 @@ from __future__ import annotations
 import inspect
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -17,11 +19,9 @@ from amos_gym.control.persistence import PERSIST_CLEAR_S, PERSIST_DEG, PERSIST_M
 from amos_gym.envs.arena import HALF_SIZES
 from amos_gym.envs.sensing import clear_ray_mean_std
 from amos_gym.envs.stuck import STUCK_RADIUS, STUCK_WINDOW
-from amos_gym.experiments import presets
-from amos_gym.experiments import reactive_claims as C
+from amos_gym.experiments import presets, reactive_claims
 from amos_gym.experiments import reactive_obstacles as ro
 from amos_gym.experiments import reactive_scenes as rs
-from amos_gym.experiments.reactive import Report
 from amos_gym.experiments.reactive_escape import (
     ESCAPE_ENV_KW,
     ESCAPE_SKIP_S,
@@ -32,13 +32,34 @@ from amos_gym.experiments.reactive_escape import (
 )
 from amos_gym.experiments.reactive_reflex import POSTURE_TOL, REFLEX_SECONDS, ReflexResult
 from amos_gym.experiments.signals import ir
-from amos_gym.experiments.version import code_version
 from amos_gym.neural.ablation import ABLATION_GAIN, ABLATION_ON_LEVEL
+from amos_gym.records import code_version
 from amos_gym.robots import get_robot
-from amos_gym.rollout import metrics as M
+from amos_gym.rollout import metrics
 
-f = C.f
+f = reactive_claims.f
 COMMAND = "python -m amos_gym.experiments.reactive --markdown > docs/reactive_results.md"
+
+
+@dataclass
+class Report:
+    """Everything :func:`markdown` writes: what :func:`.reactive.run_all` measured."""
+
+    noise: float
+    seconds: float
+    seeds: tuple[int, ...]  # development arenas
+    heldout: tuple[int, ...]  # held-out arenas (may be empty)
+    trial_seeds: tuple[int, ...]
+    levels: dict[str, ro.SwitchLevels]  # per variant
+    reflex: list[ReflexResult]
+    escape: list[EscapeResult]
+    escape_short: list[EscapeResult]
+    arenas: list[ro.ArenaRun]  # evaluate: variants x development arenas x noise x robots
+    heldout_arenas: list[ro.ArenaRun]  # evaluate: the same on the held-out arenas (wd06)
+    switch_runs: list[ro.ArenaRun]  # run_episode: signals, switches (wd06, development arenas)
+    scenes: list[rs.SceneResult]
+    gap: list[rs.GapResult]
+    wall_time: dict[str, float] = field(default_factory=dict)
 
 
 def _pct(x: float) -> str:
@@ -286,7 +307,7 @@ def gap_table(rows: Sequence[rs.GapResult]) -> str:
     )  # fmt: skip
 
 
-def claims_table(claims: Sequence[C.Claim]) -> str:
+def claims_table(claims: Sequence[reactive_claims.Claim]) -> str:
     return _table(
         ["claim", "result", "numbers"],
         ["---", "---", "---"],
@@ -295,17 +316,17 @@ def claims_table(claims: Sequence[C.Claim]) -> str:
 
 
 # --------------------------------------------------------------------------- document
-def all_claims(rep: Report) -> list[C.Claim]:
+def all_claims(rep: Report) -> list[reactive_claims.Claim]:
     dev = f"arenas {rep.seeds[0]}-{rep.seeds[-1]}" if rep.seeds else "arenas"
-    claims = C.reflex_claims(rep.reflex) + C.escape_claims(rep.escape)
-    claims += C.obstacle_claims(rep.arenas, dev)
+    claims = reactive_claims.reflex_claims(rep.reflex) + reactive_claims.escape_claims(rep.escape)
+    claims += reactive_claims.obstacle_claims(rep.arenas, dev)
     if rep.heldout_arenas:
-        claims += C.obstacle_claims(
+        claims += reactive_claims.obstacle_claims(
             rep.heldout_arenas, f"held-out arenas {rep.heldout[0]}-{rep.heldout[-1]}"
         )
-    claims += C.switch_claims(rep.switch_runs)
-    claims += C.persistence_claims(rep.switch_runs, rep.arenas)
-    claims += C.scene_claims(rep.scenes) + C.gap_claims(rep.gap)
+    claims += reactive_claims.switch_claims(rep.switch_runs)
+    claims += reactive_claims.persistence_claims(rep.switch_runs, rep.arenas)
+    claims += reactive_claims.scene_claims(rep.scenes) + reactive_claims.gap_claims(rep.gap)
     return claims
 
 
@@ -343,12 +364,12 @@ def markdown(rep: Report, command: str = COMMAND) -> str:
     lp = rep.levels["paper"]
     mean0, std0 = clear_ray_mean_std(rep.noise)
     chase = pursuer(**ESCAPE_ENV_KW)
-    cell = inspect.signature(M.ground_covered).parameters["cell"].default
+    cell = inspect.signature(metrics.ground_covered).parameters["cell"].default
     dev = rep.seeds
     clean = [c for c in claims if c.noise == 0.0]
     noisy = [c for c in claims if c.noise > 0.0]
-    ok0, n0 = C.counts(clean)
-    ok1, n1 = C.counts(noisy)
+    ok0, n0 = reactive_claims.counts(clean)
+    ok1, n1 = reactive_claims.counts(noisy)
     short = rep.escape_short
     fails = [c for c in claims if not c.holds]
     out = [
