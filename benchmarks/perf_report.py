@@ -94,7 +94,8 @@ def version(dist: str) -> str:
 
 
 def machine() -> dict[str, Any]:
-    from amos_gym.bench.report import code_version, cpu_model
+    from amos_gym.bench.report import cpu_model
+    from amos_gym.records import code_version
 
     return {
         "code": code_version(),

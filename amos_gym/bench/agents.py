@@ -22,9 +22,9 @@ from typing import Any
 
 import numpy as np
 
-from amos_gym.bench.atomic import replace, write_json
 from amos_gym.bench.residual import SCALE, ResidualPolicy, ResidualWrapper, make_controller
 from amos_gym.bench.zoo import Hyperparams
+from amos_gym.records import replace, write_json
 
 CHECKPOINT = "checkpoint"
 

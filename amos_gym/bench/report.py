@@ -10,6 +10,7 @@ and untrained (one job), so their +- is the std over the episodes.
 from __future__ import annotations
 
 import csv
+import io
 import json
 import os
 import platform
@@ -22,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from amos_gym.bench import suite
-from amos_gym.bench.atomic import write_json
+from amos_gym.records import atomic_write, code_version, write_json
 
 #: Table columns: metric -> (heading, scale, format).
 COLUMNS: dict[str, tuple[str, float, str]] = {
@@ -60,22 +61,6 @@ def machine() -> dict[str, Any]:
         except metadata.PackageNotFoundError:
             pass
     return out
-
-
-def code_version() -> str:
-    """The git commit of the working tree (``+dirty`` if modified), or the package version."""
-    import subprocess
-
-    root = Path(__file__).resolve().parents[2]
-    try:
-        sha = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"],
-                             capture_output=True, text=True, check=True).stdout.strip()  # fmt: skip
-        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--",
-                                "amos_gym", "evolve", "configs"],
-                               capture_output=True, text=True).stdout.strip()  # fmt: skip
-        return sha + ("+dirty" if dirty else "")
-    except (OSError, subprocess.CalledProcessError):
-        return metadata.version("amos-gym")
 
 
 def log_start(out: str | Path, command: str | None) -> None:
@@ -330,8 +315,10 @@ def plots(cfg: Mapping[str, Any], agg: Mapping[str, Any], cur: Mapping[str, Any]
         ("speed", speed_figure(cfg, agg)),
         ("robustness", robustness_figure(cfg, agg)),
     ):
-        fig.savefig(out / f"{name}.png", dpi=90)
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=90)
         plt.close(fig)
+        atomic_write(out / f"{name}.png", buf.getvalue())
 
 
 def load(out: str | Path) -> dict[str, Any]:
@@ -388,6 +375,6 @@ def write(cfg: Mapping[str, Any], out: str | Path, command: str | None = None) -
         md += [f"**Incomplete**: {len(missing)} jobs not finished: "
                + ", ".join(results["missing_jobs"]), ""]  # fmt: skip
     md.append(table(cfg, agg))
-    (out / "table.md").write_text("\n".join(md) + "\n")
+    atomic_write(out / "table.md", "\n".join(md) + "\n")
     plots(cfg, agg, cur, out)
     return results

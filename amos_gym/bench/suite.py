@@ -29,8 +29,8 @@ from typing import Any
 import numpy as np
 
 from amos_gym.bench import config as C
-from amos_gym.bench.atomic import write_json
 from amos_gym.bench.conditions import conditions, key
+from amos_gym.records import write_json
 
 #: Metrics kept per episode (names of :data:`amos_gym.rollout.metrics.METRICS`).
 METRICS = ("episode_return", "forward_velocity", "distance", "cost_of_transport", "fell",
