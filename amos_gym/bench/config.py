@@ -1,24 +1,33 @@
-"""Benchmark configs: YAML (safe loader), validated before anything runs.
+"""Benchmark configs: YAML validated by the pydantic models below (:mod:`amos_gym.config`)
+before anything runs.
 
-Top-level keys (defaults in :data:`DEFAULTS`): ``name``; ``profile`` (the profile applied
-unless ``--profile`` names another); ``base`` (a config file, relative to this one, whose
-settings this file overrides); ``workers`` (training and evaluation jobs run in parallel);
+Top-level keys (:class:`BenchConfig`, defaults there): ``name``; ``profile`` (the profile
+applied unless ``--profile`` names another); ``base`` (a config file, relative to this one,
+whose settings this file overrides); ``workers`` (training and evaluation jobs run in parallel);
 ``budget`` (env steps of every training run, evolution and RL alike); ``checkpoint_every``
-(env steps between RL checkpoints); ``train_seeds``; ``evaluation`` (``episodes``, ``seed``:
-the first held-out seed, ``arena_seed``: the first held-out arena of the obstacle tasks);
-``conditions`` (robustness grid: argument -> values, :mod:`.conditions`); ``tasks`` (name ->
-task); ``contenders`` (name -> contender); ``profiles`` (name -> overrides of any of these).
+(env steps between RL checkpoints); ``train_seeds``; ``evaluation`` (:class:`Evaluation`:
+``episodes``, ``seed``: the first held-out seed, ``arena_seed``: the first held-out arena of the
+obstacle tasks); ``conditions`` (robustness grid: argument -> values, :mod:`.conditions`);
+``tasks`` (name -> :class:`TaskSpec`); ``contenders`` (name -> :class:`Contender`);
+``profiles`` (name -> overrides of any of these; a profile's ``conditions`` replace the grid as
+a whole, as a file's do over its ``base``).
 
 A task: ``env_id``, ``seconds``, ``controller`` (the paper's: a Table 1 pattern or ``sensor``),
-``env_kwargs``, ``evolve`` (``params``: the parameter groups CMA-ES searches; ``frozen`` and
-``empty``: the modules ENS3 leaves alone / grows from nothing; ``seeds``: training episodes per
-candidate), ``paper`` (the paper's figures: ``speed`` in m/s).
+``env_kwargs`` (checked against the env's constructor arguments), ``evolve`` (``params``: the
+parameter groups CMA-ES searches; ``frozen`` and ``empty``: the modules ENS3 leaves alone /
+grows from nothing; ``seeds``: training episodes per candidate), ``paper`` (the paper's
+figures: ``speed`` in m/s).
 
 A contender: ``kind`` (``paper``, ``cmaes``, ``ens3``, ``ppo``, ``sac``, ``residual``),
 ``tasks`` (names, default all), and by kind: ``preset`` (paper: a variant of
-:mod:`amos_gym.experiments.presets`), ``popsize``/``sigma0`` (evolution), ``hyperparams`` (RL:
-an RL Zoo file, relative to the config) and ``override`` (RL: settings that replace the file's).
-An unknown key or a bad value fails with its dotted path.
+:mod:`amos_gym.experiments.presets`), ``popsize``/``sigma0`` (evolution: candidates per
+generation, CMA-ES's initial step), ``hyperparams`` (RL: an RL Zoo file, relative to the config)
+and ``override`` (RL: settings that replace the file's).
+
+An unknown key or a bad value is a :class:`~amos_gym.config.ConfigError` whose lines start with
+the key's dotted path (``tasks.wd06_walk.env_kwargs: ...``). :func:`load_config` returns the
+resolved config as plain data (what a results folder's ``config.yaml`` and ``results.json``
+hold); ``BenchConfig.model_json_schema()`` is its JSON schema.
 """
 
 from __future__ import annotations
@@ -26,190 +35,260 @@ from __future__ import annotations
 import copy
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any, Literal
 
-import yaml
+from pydantic import Field, StrictFloat, StrictInt, field_validator
+
+from amos_gym.config import ConfigError, StrictModel, load_yaml, validate
+from amos_gym.config import dump as _dump
+
+__all__ = ["BenchConfig", "ConfigError", "Contender", "Evaluation", "TaskEvolve", "TaskSpec",
+           "dump", "load_config", "resolve"]  # fmt: skip
 
 KINDS = ("paper", "cmaes", "ens3", "ppo", "sac", "residual")
 EVOLUTION = ("cmaes", "ens3")
 RL = {"ppo": "ppo", "sac": "sac", "residual": "ppo"}  # kind -> SB3 algorithm
 PROFILES = ("quick", "full")
-
-DEFAULTS: dict[str, Any] = {
-    "name": "bench",
-    "profile": "full",
-    "workers": 2,
-    "budget": 100_000,
-    "checkpoint_every": 20_000,
-    "train_seeds": [0, 1, 2],
-    "evaluation": {"episodes": 10, "seed": 10_000, "arena_seed": 20_000},
-    "conditions": {},
-    "tasks": {},
-    "contenders": {},
-    "profiles": {},
-}
-TASK = {"env_id": None, "seconds": 10.0, "controller": "forward", "env_kwargs": {},
-        "evolve": {"params": ["cpg", "motor"], "frozen": None, "empty": [], "seeds": 2},
-        "paper": {}}  # fmt: skip
-CONTENDER = {"kind": None, "tasks": None, "preset": "paper", "popsize": 8, "sigma0": 0.15,
-             "hyperparams": None, "override": {}}  # fmt: skip
-
-
-class ConfigError(ValueError):
-    """A config problem; the message starts with the dotted path of the key."""
-
-
-#: Mappings whose keys are the user's (names, env arguments): merged without a key check.
-OPEN = ("tasks", "contenders", "profiles", "env_kwargs", "override", "paper")
 #: Mappings replaced as a whole by an override (a profile's robustness grid is its own).
 REPLACE = ("conditions",)
 
-
-def _merge(base: dict[str, Any], data: Any, path: str, open_keys: bool = False) -> None:
-    """Deep-merge ``data`` into ``base``; unknown keys are errors unless ``open_keys``."""
-    if not isinstance(data, Mapping):
-        raise ConfigError(f"{path or 'config'}: must be a mapping, got {data!r}")
-    for k, v in data.items():
-        where = f"{path}.{k}" if path else str(k)
-        if k not in base and not open_keys:
-            raise ConfigError(f"{where}: unknown key (valid: {', '.join(base)})")
-        if isinstance(base.get(k), dict) and isinstance(v, Mapping) and k not in REPLACE:
-            _merge(base[k], v, where, open_keys=open_keys or k in OPEN)
-        else:
-            base[k] = copy.deepcopy(v)
+Count = Annotated[int, Field(strict=True, ge=1)]
+Seed = Annotated[int, Field(strict=True, ge=0)]
+Positive = Annotated[float, Field(strict=True, gt=0)]
 
 
-def _int(v: Any, where: str, lo: int = 0) -> None:
-    if isinstance(v, bool) or not isinstance(v, int) or v < lo:
-        raise ConfigError(f"{where}: must be an integer >= {lo}, got {v!r}")
+class Evaluation(StrictModel):
+    """The held-out episodes of every job."""
+
+    episodes: Count = 10
+    seed: Seed = 10_000  # episode seeds seed, seed + 1, ...
+    arena_seed: Seed = 20_000  # obstacle tasks: arenas arena_seed, arena_seed + 1, ...
 
 
-def _seeds(v: Any, where: str) -> None:
-    if not (isinstance(v, list) and v and all(isinstance(s, int) and s >= 0 for s in v)):
-        raise ConfigError(f"{where}: must be a non-empty list of non-negative integers, got {v!r}")
+class TaskEvolve(StrictModel):
+    """What the evolution contenders search on a task."""
+
+    params: list[str] = Field(default_factory=lambda: ["cpg", "motor"])  # CMA-ES: parameter groups
+    frozen: list[str] | None = None  # ENS3: modules left alone (None: evolve's default)
+    empty: list[str] = Field(default_factory=list)  # ENS3: modules grown from nothing
+    seeds: Count = 2  # training episodes per candidate
 
 
-def _task(name: str, data: Any) -> dict[str, Any]:
-    import gymnasium as gym
+class TaskSpec(StrictModel):
+    """A benchmark task: an env, an episode length and the paper's controller for it."""
 
-    import amos_gym  # noqa: F401  (registers the ids)
-    from amos_gym.neural.patterns import PATTERNS
+    env_id: str
+    seconds: Positive = 10.0
+    controller: str = "forward"
+    env_kwargs: dict[str, Any] = Field(default_factory=dict)
+    evolve: TaskEvolve = Field(default_factory=TaskEvolve)
+    paper: dict[str, Any] = Field(default_factory=dict)
 
-    t = copy.deepcopy(TASK)
-    _merge(t, data, f"tasks.{name}")
-    w = f"tasks.{name}"
-    if t["env_id"] not in gym.registry:
-        raise ConfigError(f"{w}.env_id: unknown id {t['env_id']!r}")
-    if (
-        isinstance(t["seconds"], bool)
-        or not isinstance(t["seconds"], int | float)
-        or not (t["seconds"] > 0)
-    ):
-        raise ConfigError(f"{w}.seconds: must be > 0, got {t['seconds']!r}")
-    if t["controller"] != "sensor" and t["controller"] not in PATTERNS:
-        raise ConfigError(f"{w}.controller: must be 'sensor' or a Table 1 pattern, got "
-                          f"{t['controller']!r}")  # fmt: skip
-    _int(t["evolve"]["seeds"], f"{w}.evolve.seeds", 1)
-    return t
+    @field_validator("env_id")
+    @classmethod
+    def _registered(cls, v: str) -> str:
+        import gymnasium as gym
+
+        import amos_gym  # noqa: F401  (registers the ids)
+
+        if v not in gym.registry:
+            raise ValueError(f"unknown id {v!r}")
+        return v
+
+    @field_validator("controller")
+    @classmethod
+    def _controller(cls, v: str) -> str:
+        from amos_gym.neural.patterns import PATTERNS
+
+        if v != "sensor" and v not in PATTERNS:
+            raise ValueError(f"must be 'sensor' or a Table 1 pattern, got {v!r}")
+        return v
+
+    @field_validator("env_kwargs")
+    @classmethod
+    def _arguments(cls, v: dict[str, Any], info: Any) -> dict[str, Any]:
+        from amos_gym.envs.arguments import check_env_kwargs
+
+        if "env_id" in info.data:  # else the id's own error is reported
+            check_env_kwargs(info.data["env_id"], v, rendering=False)
+        return v
 
 
-def _contender(name: str, data: Any, tasks: Mapping[str, Any], root: Path) -> dict[str, Any]:
-    c = copy.deepcopy(CONTENDER)
-    _merge(c, data, f"contenders.{name}")
-    w = f"contenders.{name}"
-    if c["kind"] not in KINDS:
-        raise ConfigError(f"{w}.kind: must be one of {list(KINDS)}, got {c['kind']!r}")
-    c["tasks"] = list(tasks) if c["tasks"] is None else c["tasks"]
-    for t in c["tasks"]:
-        if t not in tasks:
-            raise ConfigError(f"{w}.tasks: unknown task {t!r} (tasks: {', '.join(tasks)})")
-    if c["kind"] == "paper":
+class Contender(StrictModel):
+    """A controller that every one of its tasks trains (unless ``paper``) and evaluates."""
+
+    kind: Literal["paper", "cmaes", "ens3", "ppo", "sac", "residual"]
+    tasks: list[str] | None = None  # None: every task
+    preset: str = "paper"
+    popsize: Annotated[int, Field(strict=True, ge=2)] = 8
+    sigma0: Positive = 0.15
+    hyperparams: str | None = None
+    override: dict[str, Any] = Field(default_factory=dict)
+
+    @field_validator("preset")
+    @classmethod
+    def _preset(cls, v: str) -> str:
         from amos_gym.experiments.presets import VARIANTS
 
-        if c["preset"] not in VARIANTS:
-            raise ConfigError(f"{w}.preset: must be one of {list(VARIANTS)}, got {c['preset']!r}")
-    if c["kind"] in EVOLUTION:
-        _int(c["popsize"], f"{w}.popsize", 2)
-    if c["kind"] in RL:
-        import importlib.util
+        if v not in VARIANTS:
+            raise ValueError(f"must be one of {list(VARIANTS)}, got {v!r}")
+        return v
 
+
+class BenchConfig(StrictModel):
+    """A resolved benchmark config (a profile applied)."""
+
+    name: str = "bench"
+    profile: Literal["quick", "full"] = "full"
+    workers: Count = 2
+    budget: Count = 100_000
+    checkpoint_every: Count = 20_000
+    train_seeds: list[Seed] = Field(default_factory=lambda: [0, 1, 2], min_length=1)
+    evaluation: Evaluation = Field(default_factory=Evaluation)
+    conditions: dict[str, list[StrictInt | StrictFloat]] = Field(default_factory=dict)
+    tasks: dict[str, TaskSpec] = Field(default_factory=dict)
+    contenders: dict[str, Contender] = Field(default_factory=dict)
+    profiles: dict[Literal["quick", "full"], dict[str, Any]] = Field(default_factory=dict)
+
+    @field_validator("conditions")
+    @classmethod
+    def _grid(cls, v: dict[str, list[float]]) -> dict[str, list[float]]:
+        from amos_gym.bench.conditions import ARGUMENTS
+
+        for arg in v:
+            if arg not in ARGUMENTS:
+                raise ValueError(f"unknown argument {arg!r} (valid: {', '.join(ARGUMENTS)})")
+        return v
+
+    @field_validator("tasks")
+    @classmethod
+    def _some_task(cls, v: dict[str, TaskSpec]) -> dict[str, TaskSpec]:
+        if not v:
+            raise ValueError("at least one task is needed")
+        return v
+
+    @field_validator("contenders")
+    @classmethod
+    def _some_contender(cls, v: dict[str, Contender]) -> dict[str, Contender]:
+        if not v:
+            raise ValueError("at least one contender is needed")
+        return v
+
+
+def overlay(base: Mapping[str, Any], data: Mapping[str, Any]) -> dict[str, Any]:
+    """A copy of ``base`` with ``data`` merged in key by key, except the :data:`REPLACE`
+    mappings (at any depth: a profile's too), which ``data`` replaces as a whole."""
+    out = dict(base)
+    for k, v in data.items():
+        if k not in REPLACE and isinstance(out.get(k), Mapping) and isinstance(v, Mapping):
+            out[k] = overlay(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def _check(cfg: BenchConfig, root: Path) -> None:
+    """What one section cannot check alone: contenders' tasks and RL files, and the grid on
+    every task."""
+    import importlib.util
+
+    from amos_gym.bench import zoo
+    from amos_gym.bench.conditions import conditions
+    from amos_gym.envs.arguments import check_env_kwargs
+
+    tasks = cfg.tasks
+    for name, c in cfg.contenders.items():
+        w = f"contenders.{name}"
+        if c.tasks is None:
+            c.tasks = list(tasks)
+        for t in c.tasks:
+            if t not in tasks:
+                raise ConfigError(f"{w}.tasks: unknown task {t!r} (tasks: {', '.join(tasks)})")
+        if c.kind not in RL:
+            continue
         for pkg in ("stable_baselines3", "torch"):
             if importlib.util.find_spec(pkg) is None:
-                raise ConfigError(f"{w}.kind: {c['kind']} needs {pkg}: pip install 'amos-gym[rl]'")
-        if not c["hyperparams"]:
+                raise ConfigError(f"{w}.kind: {c.kind} needs {pkg}: pip install 'amos-gym[rl]'")
+        if not c.hyperparams:
             raise ConfigError(f"{w}.hyperparams: an RL Zoo hyperparameter file is needed")
-        path = (root / c["hyperparams"]).resolve()
+        path = (root / c.hyperparams).resolve()
         if not path.is_file():
-            raise ConfigError(f"{w}.hyperparams: file {c['hyperparams']!r} not found")
+            raise ConfigError(f"{w}.hyperparams: file {c.hyperparams!r} not found")
         # relative to the working directory when under it: no machine path in a results folder
         try:
-            c["hyperparams"] = str(path.relative_to(Path.cwd().resolve()))
+            c.hyperparams = str(path.relative_to(Path.cwd().resolve()))
         except ValueError:
-            c["hyperparams"] = str(path)
-        from amos_gym.bench import zoo
-
-        for t in c["tasks"]:
+            c.hyperparams = str(path)
+        for t in c.tasks:
             try:
-                zoo.load(path, RL[c["kind"]], tasks[t]["env_id"])
+                zoo.load(path, RL[c.kind], tasks[t].env_id)
             except ValueError as e:
                 raise ConfigError(f"{w}.hyperparams: {e}") from None
-    return c
+    for name, t in tasks.items():
+        try:
+            check_env_kwargs(t.env_id, dict.fromkeys(cfg.conditions), rendering=False)
+            conditions(t.env_kwargs, cfg.conditions)
+        except (ValueError, TypeError) as e:
+            raise ConfigError(f"conditions: {e} (task {name})") from None
 
 
-def _read(path: Path, seen: tuple[Path, ...] = ()) -> dict[str, Any]:
-    if not path.is_file():
-        raise ConfigError(f"config file {str(path)!r} not found")
-    if path in seen:
-        raise ConfigError(f"{path}: base configs form a loop")
-    try:
-        data = yaml.safe_load(path.read_text()) or {}
-    except yaml.YAMLError as e:
-        raise ConfigError(f"{path}: not valid YAML ({e})") from None
-    if not isinstance(data, Mapping):
-        raise ConfigError(f"{path}: must be a mapping")
-    data = dict(data)
-    if "base" in data:
-        merged = _read((path.parent / str(data.pop("base"))).resolve(), (*seen, path))
-        _merge(merged, data, "", open_keys=True)
-        return merged
+def _anchor(data: dict[str, Any], folder: Path) -> dict[str, Any]:
+    """``data`` with the relative ``hyperparams`` files of its contenders (and of its profiles'
+    contenders) made relative to ``folder``: a file names files relative to itself."""
+    sections = [data, *(data.get("profiles") or {}).values()]
+    for section in sections:
+        contenders = section.get("contenders") if isinstance(section, Mapping) else None
+        for c in (contenders or {}).values():
+            h = c.get("hyperparams") if isinstance(c, Mapping) else None
+            if isinstance(h, str) and h and not Path(h).is_absolute():
+                c["hyperparams"] = str(folder / h)
     return data
 
 
-def resolve(data: Mapping[str, Any], root: Path, profile: str | None = None) -> dict[str, Any]:
-    """A complete, validated config from ``data`` with ``profile`` (default: its own) applied;
-    files it names are relative to ``root``."""
-    cfg = copy.deepcopy(DEFAULTS)
-    _merge(cfg, {k: v for k, v in data.items() if k != "base"}, "")
-    name = profile or cfg["profile"]
+def _read(path: Path, seen: tuple[Path, ...] = ()) -> dict[str, Any]:
+    """A config file with its ``base`` files merged under it."""
+    if path in seen:
+        raise ConfigError(f"{path}: base configs form a loop")
+    data = _anchor(load_yaml(path), path.parent)
+    if "base" not in data:
+        return data
+    base = data.pop("base")
+    if not isinstance(base, str):
+        raise ConfigError(f"{path}: base: must be a file name, got {base!r}")
+    return overlay(_read((path.parent / base).resolve(), (*seen, path)), data)
+
+
+def _model(data: Mapping[str, Any], root: Path, profile: str | None) -> BenchConfig:
+    data = {k: v for k, v in data.items() if k != "base"}
+    name = profile or data.get("profile", "full")
     if name not in PROFILES:
         raise ConfigError(f"profile: must be one of {list(PROFILES)}, got {name!r}")
-    if name in cfg["profiles"]:
-        over = cfg["profiles"][name]
-        _merge(cfg, {k: v for k, v in over.items() if k != "profiles"}, f"profiles.{name}")
-    cfg["profile"] = name
-    for k in ("workers", "budget", "checkpoint_every"):
-        _int(cfg[k], k, 1)
-    _seeds(cfg["train_seeds"], "train_seeds")
-    ev = cfg["evaluation"]
-    _int(ev["episodes"], "evaluation.episodes", 1)
-    _int(ev["seed"], "evaluation.seed")
-    _int(ev["arena_seed"], "evaluation.arena_seed")
-    if not cfg["tasks"]:
-        raise ConfigError("tasks: at least one task is needed")
-    if not cfg["contenders"]:
-        raise ConfigError("contenders: at least one contender is needed")
-    cfg["tasks"] = {n: _task(n, t) for n, t in cfg["tasks"].items()}
-    cfg["contenders"] = {
-        n: _contender(n, c, cfg["tasks"], root) for n, c in cfg["contenders"].items()
-    }
-    from amos_gym.bench.conditions import conditions
-
-    try:
-        for t in cfg["tasks"].values():
-            conditions(t["env_kwargs"], cfg["conditions"])
-    except (ValueError, TypeError) as e:
-        raise ConfigError(f"conditions: {e}") from None
+    profiles = data.get("profiles") or {}
+    over = profiles.get(name) if isinstance(profiles, Mapping) else None
+    if over is None:
+        cfg = validate(BenchConfig, {**data, "profile": name})
+    else:
+        if not isinstance(over, Mapping):
+            raise ConfigError(f"profiles.{name}: must be a mapping, got {over!r}")
+        if "profiles" in over:
+            raise ConfigError(f"profiles.{name}.profiles: unknown key (a profile has no profiles)")
+        merged = {**overlay(data, over), "profile": name}
+        try:
+            cfg = validate(BenchConfig, merged)
+        except ConfigError as error:
+            try:  # is the file fine without its profile? then the profile is at fault
+                validate(BenchConfig, {**data, "profile": name})
+            except ConfigError:
+                raise error from None
+            cfg = validate(BenchConfig, merged, where=f"profiles.{name}")
+    _check(cfg, root)
     return cfg
+
+
+def resolve(data: Mapping[str, Any], root: Path, profile: str | None = None) -> dict[str, Any]:
+    """The complete, validated config of ``data`` with ``profile`` (default: its own) applied,
+    as plain data; the files it names are relative to ``root``."""
+    return _model(data, Path(root), profile).model_dump(mode="json")
 
 
 def load_config(path: str | Path, profile: str | None = None) -> dict[str, Any]:
@@ -219,4 +298,5 @@ def load_config(path: str | Path, profile: str | None = None) -> dict[str, Any]:
 
 
 def dump(cfg: Mapping[str, Any]) -> str:
-    return yaml.safe_dump(dict(cfg), sort_keys=False)
+    """The YAML of a resolved config (a results folder's ``config.yaml``)."""
+    return _dump(cfg)
