@@ -16,7 +16,7 @@ Every step is an elementwise NumPy operation (a gather, a product, a sum of two 
 ``np.tanh`` over a contiguous block), never a matrix product or a reduction, so a row's numbers
 do not depend on its batch neighbours, on the batch size, or on whether the parameters are
 shared: an individual alone and the same individual as row 7 of a batch of 64 give identical
-bits (``tests/test_neural.py`` checks this).
+bits (``tests/neural/test_runner.py`` checks this).
 
 Layout: the synapses are padded by post into F slots (F = the largest fan-in); slot k holds the
 k-th synapse of every neuron with more than k. The accumulator ranks the neurons by fan-in,
