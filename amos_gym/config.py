@@ -14,7 +14,7 @@ from __future__ import annotations
 import copy
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any, Literal, TypeVar, Union, get_args, get_origin
 
 import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError
@@ -22,6 +22,16 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 
 class ConfigError(ValueError):
     """A config problem; each line starts with the dotted path of the key."""
+
+
+class PathError(ValueError):
+    """Raised by a model validator about a key below the model it validates (a cross-field
+    check): :func:`validate` reports it at ``path`` (dotted, relative to that model), e.g.
+    ``raise PathError("task.env_id", "ens3 evolves one robot's network; give one id")``."""
+
+    def __init__(self, path: str, message: str) -> None:
+        super().__init__(message)
+        self.path = path
 
 
 class StrictModel(BaseModel):
@@ -39,39 +49,82 @@ def _path(loc: Sequence[Any]) -> str:
     return ".".join(parts) or "config"
 
 
+def _members(annotation: Any) -> list[type[BaseModel]]:
+    """The model classes of a union annotation (empty for anything else)."""
+    if get_origin(annotation) is Union or type(annotation).__name__ == "UnionType":
+        return [a for a in get_args(annotation) if isinstance(a, type) and issubclass(a, BaseModel)]
+    return []
+
+
+def _tagged(members: list[type[BaseModel]], key: Any) -> type[BaseModel] | None:
+    """The member of a union that pydantic's loc element ``key`` names: its class name, or the
+    value of its ``Literal`` discriminator field."""
+    for m in members:
+        if key == m.__name__:
+            return m
+        for f in m.model_fields.values():
+            if get_origin(f.annotation) is Literal and key in get_args(f.annotation):
+                return m
+    return None
+
+
+def _walk(model: type[BaseModel], loc: Sequence[Any]) -> tuple[list[str], Any]:
+    """(the dotted path of pydantic's ``loc`` without union tags and validator names, the
+    model class of the section it ends in, or None where it is not a model)."""
+    parts: list[str] = []
+    cur: Any = model
+    for key in loc:
+        if isinstance(key, str) and key.startswith("function-"):
+            continue
+        members = _members(cur)
+        if members and (m := _tagged(members, key)) is not None:
+            cur = m  # a union tag: not a key of the file
+            continue
+        parts.append(str(key))
+        field = getattr(cur, "model_fields", {}).get(key) if isinstance(cur, type) else None
+        cur = None if field is None else field.annotation
+    return parts, cur
+
+
 def _message(e: Mapping[str, Any]) -> str:
     msg = str(e["msg"])
     if e["type"] == "extra_forbidden":
         return "unknown key"
+    if e["type"] == "union_tag_invalid":
+        ctx = e.get("ctx") or {}
+        return f"must be one of {ctx.get('expected_tags')}, got {ctx.get('tag')!r}"
     return msg.removeprefix("Value error, ")
 
 
 def validate(model: type[M], data: Mapping[str, Any], where: str = "") -> M:
     """``model`` from ``data``, or a :class:`ConfigError` naming every bad key's dotted path
-    (prefixed by ``where``), with the valid keys of a section that got an unknown one."""
+    (prefixed by ``where``), with the valid keys of a section that got an unknown one. A
+    validator's :class:`PathError` is reported at its own path below the model it checked; a
+    bad tag of a discriminated union at the discriminator (``strategy.name``)."""
     try:
         return model.model_validate(dict(data))
     except ValidationError as err:
         lines = []
         for e in err.errors():
-            loc = [where, *e["loc"]] if where else list(e["loc"])
-            line = f"{_path(loc)}: {_message(e)}"
+            loc = list(e["loc"])
+            error = (e.get("ctx") or {}).get("error")
+            if isinstance(error, PathError):
+                loc += error.path.split(".")
+            if e["type"] in ("union_tag_invalid", "union_tag_not_found"):
+                loc.append(str((e.get("ctx") or {}).get("discriminator", "")).strip("'"))
+            parts, _ = _walk(model, loc)
+            line = f"{_path([where, *parts] if where else parts)}: {_message(e)}"
             if e["type"] == "extra_forbidden":
-                section = _section(model, e["loc"][:-1])
-                if section is not None:
+                _, section = _walk(model, e["loc"][:-1])
+                if isinstance(section, type) and issubclass(section, BaseModel):
                     line += f" (valid: {', '.join(section.model_fields)})"
             lines.append(line)
         raise ConfigError("\n".join(dict.fromkeys(lines))) from None
 
 
 def _section(model: type[BaseModel], loc: Sequence[Any]) -> type[BaseModel] | None:
-    """The model class of the section at ``loc`` (None where it is not a plain model field)."""
-    cur: Any = model
-    for key in loc:
-        field = getattr(cur, "model_fields", {}).get(key)
-        if field is None:
-            return None
-        cur = field.annotation
+    """The model class of the section at ``loc`` (None where it is not a model)."""
+    _, cur = _walk(model, loc)
     return cur if isinstance(cur, type) and issubclass(cur, BaseModel) else None
 
 

@@ -73,16 +73,22 @@ import hashlib
 import math
 from collections import Counter
 from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
-from dataclasses import asdict, dataclass, fields
+from typing import Any, Literal
 
 import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
 
+from amos_gym.config import PathError
 from amos_gym.neural.graph import Network, Ref
+from amos_gym.neural.params import ParameterSet
+from evolve.strategies import EvolveConfig, Problem, Strategy, StrategySettings, register
 
 __all__ = [
     "ENS3",
     "NEW_TRANSFERS",
     "ENS3Config",
+    "ENS3Settings",
+    "empty_modules",
     "group_by_topology",
     "network_size",
     "topology_key",
@@ -95,84 +101,64 @@ PREFIX = "ens3.n"
 STATE_FORMAT = "amos-gym/ens3-state-v1"
 _RETRIES = 10
 
-_PROBABILITIES = (
-    "p_insert_neuron",
-    "p_split",
-    "p_delete_neuron",
-    "p_insert_synapse",
-    "p_delete_synapse",
-    "p_weight",
-    "p_bias",
-)
+
+def _f(default: float, doc: str, **bounds: float) -> Any:
+    return Field(default, strict=True, description=doc, **bounds)
 
 
-@dataclass(frozen=True)
-class ENS3Config:
-    """Settings of an ENS3 run (see the module docstring for each operator)."""
+def _i(default: int, doc: str, low: int) -> Any:
+    return Field(default, strict=True, ge=low, description=doc)
 
-    population: int = 50  # N, individuals per generation
-    selection_pressure: float = 1.5  # s in [1, 2]: expected offspring of the best
-    elite: int = 1  # best individuals passed on unchanged (0: no elitism)
-    reevaluate_elite: bool = False  # measure the elite again each generation (noisy tasks)
-    p_insert_neuron: float = 0.05
-    p_split: float = 0.5  # share of neuron insertions that split a synapse
-    p_delete_neuron: float = 0.05
-    p_insert_synapse: float = 0.2
-    p_delete_synapse: float = 0.1
-    p_weight: float = 0.2  # per element
-    p_bias: float = 0.2  # per element
-    sigma: float = 0.3  # std of a perturbation
-    init_std: float = 1.0  # std of a new weight or bias
-    w_max: float = 10.0  # weights and biases are clipped to [-w_max, w_max]
-    max_hidden: int = 20
-    max_synapses: int = 200  # evolvable synapses
-    neuron_cost: float = 0.01  # per hidden neuron, in fitness units
-    synapse_cost: float = 0.001  # per evolvable synapse, in fitness units
-    transfers: tuple[str, ...] = ("tanh",)  # of new neurons
-    module: str | None = None  # of new neurons; None: the module of the neuron they feed
-    self_connections: bool = True  # may insert_synapse add w_ii?
 
-    def __post_init__(self) -> None:
-        def integer(name: str, low: int) -> None:
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int | np.integer) or v < low:
-                raise ValueError(f"ENS3Config.{name} must be an integer >= {low}, got {v!r}")
+class ENS3Config(BaseModel):
+    """Settings of an ENS3 run (see the module docstring for each operator): the one place of
+    their names, types, bounds and defaults. The ``ens3`` strategy section of an evolution
+    config is this model with ``name: ens3`` (:class:`evolve.config.ENS3Settings`)."""
 
-        def number(name: str, low: float, high: float = math.inf, strict: bool = False) -> None:
-            v = getattr(self, name)
-            ok = isinstance(v, int | float | np.number) and not isinstance(v, bool)
-            ok = ok and (v > low if strict else v >= low) and v <= high
-            if not ok:
-                rng = f"({low}, {high}]" if strict else f"[{low}, {high}]"
-                raise ValueError(f"ENS3Config.{name} must be a number in {rng}, got {v!r}")
+    model_config = ConfigDict(extra="forbid", frozen=True)
 
-        integer("population", 2)
-        integer("elite", 0)
-        if self.elite >= self.population:
-            raise ValueError(
-                f"ENS3Config.elite must be < population ({self.population}), got {self.elite}"
-            )
-        number("selection_pressure", 1.0, 2.0)
-        for p in _PROBABILITIES:
-            number(p, 0.0, 1.0)
-        number("sigma", 0.0)
-        number("init_std", 0.0)
-        number("w_max", 0.0, strict=True)
-        number("neuron_cost", 0.0)
-        number("synapse_cost", 0.0)
-        integer("max_hidden", 0)
-        integer("max_synapses", 0)
-        transfers = (self.transfers,) if isinstance(self.transfers, str) else self.transfers
-        transfers = tuple(transfers)
-        bad = [t for t in transfers if t not in NEW_TRANSFERS]
-        if not transfers or bad:
-            raise ValueError(
-                f"ENS3Config.transfers must be a non-empty subset of {NEW_TRANSFERS}, "
-                f"got {self.transfers!r}"
-            )
-        object.__setattr__(self, "transfers", transfers)
-        if self.module is not None and not isinstance(self.module, str):
-            raise ValueError(f"ENS3Config.module must be a string or None, got {self.module!r}")
+    popsize: int = _i(50, "N, individuals per generation", 2)
+    selection_pressure: float = _f(1.5, "s in [1, 2]: expected offspring of the best", ge=1, le=2)
+    elite: int = _i(1, "best individuals passed on unchanged (0: no elitism); < popsize", 0)
+    reevaluate_elite: bool = Field(
+        False, strict=True, description="measure the elite again each generation (noisy tasks)"
+    )
+    p_insert_neuron: float = _f(0.05, "probability of a neuron insertion", ge=0, le=1)
+    p_split: float = _f(0.5, "share of neuron insertions that split a synapse", ge=0, le=1)
+    p_delete_neuron: float = _f(0.05, "probability of a neuron deletion", ge=0, le=1)
+    p_insert_synapse: float = _f(0.2, "probability of a synapse insertion", ge=0, le=1)
+    p_delete_synapse: float = _f(0.1, "probability of a synapse deletion", ge=0, le=1)
+    p_weight: float = _f(0.2, "per evolvable synapse: probability of a perturbation", ge=0, le=1)
+    p_bias: float = _f(0.2, "per evolvable neuron: probability of a perturbation", ge=0, le=1)
+    sigma: float = _f(0.3, "std of a perturbation", ge=0)
+    init_std: float = _f(1.0, "std of a new weight or bias", ge=0)
+    w_max: float = _f(10.0, "weights and biases are clipped to [-w_max, w_max]", gt=0)
+    max_hidden: int = _i(20, "most hidden neurons", 0)
+    max_synapses: int = _i(200, "most evolvable synapses", 0)
+    neuron_cost: float = _f(0.01, "size cost per hidden neuron, in fitness units", ge=0)
+    synapse_cost: float = _f(0.001, "size cost per evolvable synapse, in fitness units", ge=0)
+    transfers: tuple[Literal[NEW_TRANSFERS], ...] = Field(
+        ("tanh",), min_length=1, description="transfer functions a new neuron may get"
+    )
+    module: str | None = Field(
+        None, description="module of new neurons; null: the module of the neuron they feed"
+    )
+    self_connections: bool = Field(
+        True, strict=True, description="may a synapse insertion add w_ii?"
+    )
+
+    @field_validator("transfers", mode="before")
+    @classmethod
+    def _one_transfer(cls, v: Any) -> Any:
+        return (v,) if isinstance(v, str) else v
+
+    @field_validator("elite")
+    @classmethod
+    def _elite_below_popsize(cls, v: int, info: ValidationInfo) -> int:
+        n = info.data.get("popsize")
+        if n is not None and v >= n:
+            raise ValueError(f"must be < popsize ({n}), got {v}")
+        return v
 
 
 # -- topology and size -------------------------------------------------------------------------
@@ -230,9 +216,34 @@ def _resolve(names: Iterable[str], net: Network, what: str) -> frozenset[str]:
     return frozenset(n.name for n in net.neurons.values() if n.module in wanted or n.name in wanted)
 
 
+class ENS3Settings(ENS3Config, StrategySettings):
+    """``strategy: {name: ens3, ...}``: :class:`ENS3Config` and the name."""
+
+    name: Literal["ens3"] = "ens3"
+
+
+def empty_modules(net: Network, modules: Iterable[str]) -> Network:
+    """A copy of ``net`` whose ``modules`` keep only their outputs: the neurons that feed a
+    neuron of another module (e.g. NP4.o1 -> I5), with bias 0 and no incoming synapses; every
+    other neuron of those modules goes. ENS3 then grows the modules from nothing."""
+    modules = [modules] if isinstance(modules, str) else list(modules)
+    out = net.copy()
+    inside = {n.name for n in out.neurons.values() if n.module in modules}
+    keep = {s.pre for s in out.synapses.values() if s.pre in inside and s.post not in inside}
+    for name in sorted(inside - keep):
+        out.remove_neuron(name)
+    for key in [k for k in out.synapses if k[1] in keep]:
+        out.remove_synapse(*key)
+    for name in keep:
+        out.set_transfer(name, out.neurons[name].transfer, bias=0.0)
+    return out
+
+
 # -- the strategy ------------------------------------------------------------------------------
-class ENS3:
-    """ENS3 with an ask/tell interface (fitness is maximised).
+@register
+class ENS3(Strategy):
+    """ENS3 as a :class:`~evolve.strategies.Strategy` (fitness is maximised); a candidate is a
+    :class:`~amos_gym.neural.Network`.
 
     ``initial``: the starting network, or a sequence of up to N networks (the population is
     filled up with varied copies of them, cyclically). ``frozen``: module or neuron names
@@ -240,7 +251,15 @@ class ENS3:
     (``np.random.default_rng(seed)``). ``protected``: module or neuron names never deleted.
     ``params``: values of the parameters the evolvable part refers to (a ParameterSet or a
     mapping; None: the defaults of :class:`amos_gym.neural.ParameterSet`).
+
+    In a run (:meth:`create`), the initial network is the robot's sensor-driven network with
+    the ``search.empty`` modules emptied, ``search.frozen`` frozen and the motor neurons
+    protected; its best is the individual its own selection ranks first (penalised fitness,
+    then the smaller network), so the size cost reaches ``best.json``.
     """
+
+    name = "ens3"
+    Settings = ENS3Settings
 
     def __init__(
         self,
@@ -258,10 +277,8 @@ class ENS3:
         nets = [initial] if isinstance(initial, Network) else list(initial)
         if not nets or not all(isinstance(n, Network) for n in nets):
             raise ValueError("initial must be a Network or a non-empty sequence of Networks")
-        if len(nets) > cfg.population:
-            raise ValueError(
-                f"got {len(nets)} initial networks for a population of {cfg.population}"
-            )
+        if len(nets) > cfg.popsize:
+            raise ValueError(f"got {len(nets)} initial networks for a popsize of {cfg.popsize}")
         first = nets[0]
         self.config = cfg
         self.seed = int(seed)
@@ -278,11 +295,79 @@ class ENS3:
         self._best: Network | None = None
         self._best_raw = math.nan
         self._best_pen = math.nan
+        self._leader: tuple[Network, float] | None = None
         pop = [n.copy() for n in nets]
-        pop += [self._vary(nets[i % len(nets)]) for i in range(len(nets), cfg.population)]
+        pop += [self._vary(nets[i % len(nets)]) for i in range(len(nets), cfg.popsize)]
         self._pop = pop
-        self._raw = np.full(cfg.population, np.nan)
-        self._todo = np.ones(cfg.population, dtype=bool)
+        self._raw = np.full(cfg.popsize, np.nan)
+        self._todo = np.ones(cfg.popsize, dtype=bool)
+
+    # -- a run's view ---------------------------------------------------------------------
+    @classmethod
+    def create(cls, settings: ENS3Config, problem: Problem) -> ENS3:
+        from amos_gym.contract import motor_names
+        from amos_gym.neural import build_network
+        from amos_gym.robots import get_robot
+
+        n_legs = get_robot(problem.robot).n_legs
+        net, _ = build_network(n_legs, sensor_driven=True)
+        net = empty_modules(net, problem.search.empty)
+        frozen = problem.search.frozen
+        es = cls(
+            net,
+            ENS3Config(**settings.model_dump(exclude={"name"})),
+            frozen=[frozen] if isinstance(frozen, str) else frozen,
+            seed=problem.seed,
+            # the controller reads the motor neurons: never delete them when the motor evolves
+            protected=[m for m in motor_names(n_legs) if m in net.neurons],
+            params=problem.base.to_dict(),
+        )
+        es.problem = problem
+        return es
+
+    @classmethod
+    def check(cls, cfg: EvolveConfig) -> None:
+        if not isinstance(cfg.task.env_id, str) and len(cfg.task.env_id) != 1:
+            raise PathError("task.env_id", "ens3 evolves one robot's network; give one id")
+        if cfg.task.controller != "sensor":
+            raise PathError(
+                "task.controller", "ens3 evolves the sensor-driven network; set controller: sensor"
+            )
+
+    def phenotype(self, x: Network) -> Network:
+        return x
+
+    def rank_key(self, x: Network, fitness: float) -> tuple[float, ...]:
+        """(penalised fitness, minus the size): what the selection ranks by."""
+        return (self.penalised(fitness, x), -float(sum(self.size(x))))
+
+    def best_meta(self, x: Network, fitness: float) -> dict[str, Any]:
+        score = self.penalised(fitness, x)
+        hidden, synapses = self.size(x)
+        return {
+            "selection_score": score,
+            "size_cost": float(fitness) - score,
+            "hidden_neurons": hidden,
+            "evolvable_synapses": synapses,
+        }
+
+    def export(self, x: Network) -> tuple[ParameterSet, Network]:
+        return (self.problem.base if self.problem is not None else ParameterSet()), x
+
+    @property
+    def searched(self) -> str:
+        return "structure"
+
+    @property
+    def spread(self) -> float:
+        """The size of the best network (hidden neurons + evolvable synapses)."""
+        return math.nan if self._best is None else float(sum(self.size(self._best)))
+
+    def leader(self) -> tuple[Network, float]:
+        """(a copy of the individual the last selection ranked first, its raw fitness)."""
+        if self._leader is None:
+            raise RuntimeError("leader() before tell()")
+        return self._leader[0].copy(), self._leader[1]
 
     # -- set-up checks ----------------------------------------------------------------------
     def _check_frozen_equal(self, first: Network, nets: list[Network]) -> None:
@@ -361,10 +446,9 @@ class ENS3:
         :meth:`tell`)."""
         return [self._pop[i].copy() for i in np.flatnonzero(self._todo)]
 
-    def tell(self, fitness: Sequence[float]) -> dict[str, float]:
+    def tell(self, fitness: Sequence[float]) -> None:
         """Record the raw fitness of the asked candidates (same order, higher is better), then
-        select and vary: the next generation is ready to :meth:`ask`. Returns a summary of
-        the generation just evaluated."""
+        select and vary: the next generation is ready to :meth:`ask`."""
         todo = np.flatnonzero(self._todo)
         f = np.asarray(fitness, dtype=float)
         if f.shape != (len(todo),):
@@ -389,25 +473,9 @@ class ENS3:
             self._best = self._pop[top].copy()
             self._best_raw = float(self._raw[top])
             self._best_pen = float(pen[top])
-        record = {
-            "generation": self._generation,
-            "evaluations": self._evaluations,
-            "best_raw": self._best_raw,
-            "best_penalised": self._best_pen,
-            "best_hidden": self.size(self._best)[0],
-            "best_synapses": self.size(self._best)[1],
-            "mean_raw": float(self._raw.mean()),
-            "topologies": len(group_by_topology(self._pop)),
-        }
+        self._leader = (self._pop[top].copy(), float(self._raw[top]))
         self._select(order)
         self._generation += 1
-        return record
-
-    def optimize(
-        self, fitness: Callable[[list[Network]], Sequence[float]], generations: int
-    ) -> list[dict[str, float]]:
-        """``generations`` rounds of ask, ``fitness(candidates)``, tell; the summaries."""
-        return [self.tell(fitness(self.ask())) for _ in range(int(generations))]
 
     def _ranking(self) -> tuple[list[int], np.ndarray, list[int]]:
         """Population indices best first, penalised fitness, sizes (hidden + synapses)."""
@@ -425,7 +493,7 @@ class ENS3:
 
     def _select(self, order: list[int]) -> None:
         c = self.config
-        n, e = c.population, c.elite
+        n, e = c.popsize, c.elite
         s = c.selection_pressure
         expected = s - 2.0 * (s - 1.0) * np.arange(n) / (n - 1)  # sums to n
         counts = _sus(expected * (n - e) / n, n - e, self._rng)
@@ -482,7 +550,7 @@ class ENS3:
         """Everything needed to continue bit for bit (picklable; holds Networks and arrays)."""
         return {
             "format": STATE_FORMAT,
-            "config": asdict(self.config),
+            "config": self.config.model_dump(),
             "seed": self.seed,
             "frozen": sorted(self._frozen),
             "protected": sorted(self._protected),
@@ -500,13 +568,19 @@ class ENS3:
         }
 
     @classmethod
-    def from_state(cls, state: Mapping) -> ENS3:
-        """The strategy :meth:`state` saved, continuing exactly where it stood."""
+    def from_state(cls, state: Mapping, problem: Problem | None = None) -> ENS3:
+        """The strategy :meth:`state` saved, continuing exactly where it stood (states saved
+        before ``population`` was renamed ``popsize`` included)."""
         if state.get("format") != STATE_FORMAT:
             raise ValueError(f"not an ENS3 state (format {state.get('format')!r})")
         self = cls.__new__(cls)
-        names = {f.name for f in fields(ENS3Config)}
-        self.config = ENS3Config(**{k: v for k, v in state["config"].items() if k in names})
+        saved = dict(state["config"])
+        if "population" in saved:
+            saved["popsize"] = saved.pop("population")
+        names = ENS3Config.model_fields
+        self.config = ENS3Config(**{k: v for k, v in saved.items() if k in names})
+        self.problem = problem
+        self._leader = None
         self.seed = int(state["seed"])
         self._frozen = frozenset(state["frozen"])
         self._protected = frozenset(state["protected"])
@@ -514,7 +588,7 @@ class ENS3:
         self._pop = [n.copy() for n in state["population"]]
         self._raw = np.array(state["raw"], dtype=float)
         self._todo = np.array(state["todo"], dtype=bool)
-        if len(self._pop) != self.config.population or self._raw.shape != (len(self._pop),):
+        if len(self._pop) != self.config.popsize or self._raw.shape != (len(self._pop),):
             raise ValueError("inconsistent ENS3 state: population and fitness sizes differ")
         self._rng = np.random.default_rng()
         self._rng.bit_generator.state = copy.deepcopy(state["rng"])

@@ -1,26 +1,63 @@
-"""Search strategies with one ask/tell interface and a complete, restorable state.
+"""Search strategies: one interface, a registry by name, a complete and restorable state.
 
 - :class:`CMAES`: CMA-ES through ``cma`` in the unit cube (bounds [0, 1]), with optional
   IPOP (population doubled at each restart) or BIPOP (alternating large and small population
   regimes, Hansen 2009) restarts;
 - :class:`RandomSearch`: uniform points in the unit cube, the baseline that shows whether the
   others earn their keep;
-- ENS3 (structure evolution) lives in :mod:`evolve.ens3` and has the same interface.
+- :class:`evolve.ens3.ENS3` (structure evolution) is a strategy of the same interface.
 
-Fitness is maximised. ``ask()`` returns the candidates of one generation in a fixed order and
-``tell(fitness)`` takes their fitness in that order. ``state()`` returns everything a strategy
-needs to continue exactly (including pycma's use of NumPy's global random state, which is
-seeded and saved), ``from_state`` restores it.
+The interface (:class:`Strategy`; fitness is maximised) follows evosax's init / ask / tell
+with an explicit state: ``ask()`` returns the candidates of one generation in a fixed order,
+``tell(fitness)`` takes their fitness in that order (and returns None); ``state()`` returns
+everything a strategy needs to continue exactly (including pycma's use of NumPy's global
+random state, which is seeded and saved) and ``from_state(state, problem)`` restores it.
+
+What a run (:mod:`evolve.run`) needs beyond that is a method too, so that the run never asks
+which strategy it holds: ``create(settings, problem)`` builds one from its config section,
+``phenotype(x)`` turns a candidate into what :func:`amos_gym.rollout.evaluate` takes,
+``leader()`` names the candidate the last generation's selection ranks first,
+``rank_key(x, fitness)`` orders candidates across generations (higher is better),
+``best_meta`` / ``export`` / ``searched`` write ``best.json`` and ``spread`` the progress
+column. ``check(cfg)`` adds the strategy's own checks of a config.
+
+A strategy is one class with a ``name``, a ``Settings`` model (its config section: a
+:class:`StrategySettings` with ``name: Literal[...]``) and the decorator :func:`register`;
+:data:`STRATEGIES` maps ``strategy.name`` to the class, and the config's ``strategy`` section
+is the union of the registered ``Settings``.
 """
 
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from collections.abc import Sequence
-from typing import Any
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Any, ClassVar, Literal
 
 import cma
 import numpy as np
+from pydantic import Field
+
+from amos_gym.config import PathError, StrictModel
+from amos_gym.neural import Network, ParameterSet
+from evolve.space import SearchSpace, start_params
+
+#: what ``check`` receives: an :class:`evolve.config.EvolveConfig` (not imported: that module
+#: builds its ``strategy`` section from this registry)
+EvolveConfig = Any
+
+#: strategy name -> class (filled by :func:`register`)
+STRATEGIES: dict[str, type[Strategy]] = {}
+
+
+def register(cls: type[Strategy]) -> type[Strategy]:
+    """Class decorator: ``STRATEGIES[cls.name] = cls`` (its ``Settings`` must say the name)."""
+    if cls.Settings.model_fields["name"].default != cls.name:
+        raise TypeError(f"{cls.__name__}.Settings.name must default to {cls.name!r}")
+    STRATEGIES[cls.name] = cls
+    return cls
 
 
 def _check_fitness(fitness: Sequence[float], n: int) -> np.ndarray:
@@ -32,26 +69,91 @@ def _check_fitness(fitness: Sequence[float], n: int) -> np.ndarray:
     return f
 
 
-class Strategy:
+@dataclass
+class Problem:
+    """What a strategy of a run searches: the start parameters (``base``), the config's
+    ``search`` section (``params``, ``frozen``, ``empty``), the robot and the run's seed."""
+
+    base: ParameterSet
+    search: Any  # evolve.config.SearchSection
+    robot: str
+    seed: int = 0
+
+    @cached_property
+    def space(self) -> SearchSpace:
+        return SearchSpace(self.search.params, self.base)
+
+
+class StrategySettings(StrictModel):
+    """A strategy's config section (``strategy:`` in the YAML); ``name`` selects it."""
+
+    name: str
+
+
+class Strategy(ABC):
     """The interface (see the module docstring)."""
 
-    name = "strategy"
+    name: ClassVar[str] = "strategy"
+    Settings: ClassVar[type[StrategySettings]] = StrategySettings
     generation: int
-    best_x: Any
-    best_f: float
+    #: what a run searches (None when the strategy is used on its own)
+    problem: Problem | None = None
 
+    # -- the optimiser --------------------------------------------------------------------
+    @abstractmethod
     def ask(self) -> list[Any]:
-        raise NotImplementedError
+        """The candidates of this generation, in a fixed order."""
 
+    @abstractmethod
     def tell(self, fitness: Sequence[float]) -> None:
-        raise NotImplementedError
+        """Their fitness in the order of :meth:`ask` (higher is better)."""
 
+    @abstractmethod
     def state(self) -> dict[str, Any]:
-        raise NotImplementedError
+        """Everything needed to continue exactly (picklable)."""
 
     @classmethod
-    def from_state(cls, state: dict[str, Any]) -> Strategy:
-        raise NotImplementedError
+    @abstractmethod
+    def from_state(cls, state: dict[str, Any], problem: Problem | None = None) -> Strategy:
+        """The strategy :meth:`state` saved, continuing where it stood."""
+
+    @abstractmethod
+    def leader(self) -> tuple[Any, float]:
+        """(the candidate the last :meth:`tell`'s selection ranks first, its fitness)."""
+
+    # -- a run's view -------------------------------------------------------------------------
+    @classmethod
+    @abstractmethod
+    def create(cls, settings: Any, problem: Problem) -> Strategy:
+        """A new strategy from its config section."""
+
+    @classmethod
+    def check(cls, cfg: EvolveConfig) -> None:
+        """Checks of a whole config that only this strategy needs (raise ``PathError``)."""
+        return None
+
+    def phenotype(self, x: Any) -> ParameterSet | Network:
+        """What :func:`amos_gym.rollout.evaluate` takes for the candidate ``x`` (without a
+        problem: ``x`` itself)."""
+        return x if self.problem is None else self.problem.space.params(x)
+
+    def rank_key(self, x: Any, fitness: float) -> tuple[float, ...]:
+        """Orders candidates across generations: a run's best is the one with the highest
+        key (first come on ties)."""
+        return (float(fitness),)
+
+    def best_meta(self, x: Any, fitness: float) -> dict[str, Any]:
+        """What ``best.json``'s meta records besides the fitness."""
+        return {}
+
+    def export(self, x: Any) -> tuple[ParameterSet, Network | None]:
+        """(the parameters, the network or None) that ``best.json`` holds for ``x``."""
+        return self.phenotype(x), None
+
+    @property
+    def searched(self) -> list[str] | str:
+        """What is searched, for ``best.json``."""
+        return list(self.problem.space.names) if self.problem is not None else []
 
     @property
     def spread(self) -> float:
@@ -59,10 +161,42 @@ class Strategy:
         return float("nan")
 
 
+def _space(cfg: EvolveConfig) -> SearchSpace:
+    try:
+        return SearchSpace(cfg.search.params, start_params(cfg.search.start))
+    except ValueError as e:
+        raise PathError("search.params", str(e).removeprefix("search.params: ")) from None
+
+
+def _popsize(default: int = 8) -> Any:
+    return Field(default, strict=True, ge=2, description="candidates per generation")
+
+
+class RandomSettings(StrategySettings):
+    """``strategy: {name: random}``: uniform points of the unit cube."""
+
+    name: Literal["random"] = "random"
+    popsize: int = _popsize()
+
+
+class CMAESSettings(StrategySettings):
+    """``strategy: {name: cmaes}``: CMA-ES in the unit cube of the searched parameters."""
+
+    name: Literal["cmaes"] = "cmaes"
+    popsize: int = _popsize()
+    sigma0: float = Field(0.2, strict=True, gt=0, description="initial step size (unit scale)")
+    restarts: Literal["ipop", "bipop"] | None = Field(
+        None, description="restart scheme when cma's stop criteria fire (null: none)"
+    )
+    max_restarts: int = Field(4, strict=True, ge=0, description="most restarts")
+
+
+@register
 class RandomSearch(Strategy):
     """``popsize`` uniform points in [0, 1]^dim per generation."""
 
     name = "random"
+    Settings = RandomSettings
 
     def __init__(self, dim: int, popsize: int = 8, seed: int = 0) -> None:
         if dim < 1 or popsize < 1:
@@ -73,16 +207,33 @@ class RandomSearch(Strategy):
         self.best_x: np.ndarray | None = None
         self.best_f = -math.inf
         self._asked: np.ndarray | None = None
+        self._leader: tuple[np.ndarray, float] | None = None
+
+    @classmethod
+    def create(cls, settings: RandomSettings, problem: Problem) -> RandomSearch:
+        s = cls(problem.space.dim, settings.popsize, problem.seed)
+        s.problem = problem
+        return s
+
+    @classmethod
+    def check(cls, cfg: EvolveConfig) -> None:
+        _space(cfg)
 
     def ask(self) -> list[np.ndarray]:
         self._asked = self.rng.uniform(0.0, 1.0, (self.popsize, self.dim))
         return list(self._asked)
+
+    def leader(self) -> tuple[np.ndarray, float]:
+        if self._leader is None:
+            raise RuntimeError("leader() before tell()")
+        return self._leader[0].copy(), self._leader[1]
 
     def tell(self, fitness: Sequence[float]) -> None:
         if self._asked is None:
             raise ValueError("tell() before ask()")
         f = _check_fitness(fitness, len(self._asked))
         i = int(np.argmax(f))
+        self._leader = (self._asked[i].copy(), float(f[i]))
         if f[i] > self.best_f:
             self.best_f, self.best_x = float(f[i]), self._asked[i].copy()
         self._asked = None
@@ -100,13 +251,15 @@ class RandomSearch(Strategy):
         }
 
     @classmethod
-    def from_state(cls, state: dict[str, Any]) -> RandomSearch:
+    def from_state(cls, state: dict[str, Any], problem: Problem | None = None) -> RandomSearch:
         s = cls(state["dim"], state["popsize"])
         s.rng.bit_generator.state = state["rng"]
         s.generation, s.best_x, s.best_f = state["generation"], state["best_x"], state["best_f"]
+        s.problem = problem
         return s
 
 
+@register
 class CMAES(Strategy):
     """CMA-ES (``cma``) on the unit cube, maximising, with optional IPOP/BIPOP restarts.
 
@@ -117,6 +270,7 @@ class CMAES(Strategy):
     """
 
     name = "cmaes"
+    Settings = CMAESSettings
 
     def __init__(
         self,
@@ -152,7 +306,26 @@ class CMAES(Strategy):
         self.best_x: np.ndarray | None = None
         self.best_f = -math.inf
         self._asked: list[np.ndarray] | None = None
+        self._leader: tuple[np.ndarray, float] | None = None
         self.es = self._new(self.x0, self.sigma0, self.default_popsize, self.seed)
+
+    @classmethod
+    def create(cls, settings: CMAESSettings, problem: Problem) -> CMAES:
+        s = settings
+        es = cls(problem.space.start(), s.sigma0, s.popsize, problem.seed, s.restarts,
+                 s.max_restarts)  # fmt: skip
+        es.problem = problem
+        return es
+
+    @classmethod
+    def check(cls, cfg: EvolveConfig) -> None:
+        if _space(cfg).dim < 2:
+            raise PathError("search.params", "CMA-ES needs at least 2 searched parameters")
+
+    def leader(self) -> tuple[np.ndarray, float]:
+        if self._leader is None:
+            raise RuntimeError("leader() before tell()")
+        return self._leader[0].copy(), self._leader[1]
 
     def _new(
         self, x0: np.ndarray, sigma0: float, popsize: int, seed: int
@@ -178,6 +351,7 @@ class CMAES(Strategy):
         f = _check_fitness(fitness, len(self._asked))
         self.es.tell(self._asked, list(-f))  # cma minimises
         i = int(np.argmax(f))
+        self._leader = (self._asked[i].copy(), float(f[i]))
         if f[i] > self.best_f:
             self.best_f, self.best_x = float(f[i]), self._asked[i].copy()
         self.evaluations += len(f)
@@ -224,7 +398,7 @@ class CMAES(Strategy):
         }  # fmt: skip
 
     @classmethod
-    def from_state(cls, state: dict[str, Any]) -> CMAES:
+    def from_state(cls, state: dict[str, Any], problem: Problem | None = None) -> CMAES:
         s = cls.__new__(cls)
         for k, v in state.items():
             if k not in ("name", "np_global", "rng"):
@@ -234,8 +408,7 @@ class CMAES(Strategy):
         s.rng = np.random.default_rng()
         s.rng.bit_generator.state = state["rng"]
         s._asked = None
+        s._leader = None
+        s.problem = problem
         np.random.set_state(state["np_global"])  # noqa: NPY002 (pycma's generator)
         return s
-
-
-STRATEGIES = {"cmaes": CMAES, "random": RandomSearch}

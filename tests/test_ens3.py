@@ -53,7 +53,7 @@ def xnor_fitness(nets: list[Network]) -> np.ndarray:
 
 
 XNOR_CONFIG = ENS3Config(
-    population=30,
+    popsize=30,
     neuron_cost=0.002,
     synapse_cost=0.0005,
     p_insert_neuron=0.1,
@@ -81,12 +81,13 @@ def test_frozen_part_is_bit_identical_after_50_generations():
             f[g] = pre["I2"] + pre["I5"] - pre["I4"]
         return f
 
-    es = ENS3(initial, ENS3Config(population=12), frozen=FROZEN, seed=3)
+    es = ENS3(initial, ENS3Config(popsize=12), frozen=FROZEN, seed=3)
     frozen_names = {n.name for n in initial.neurons.values() if n.module in FROZEN}
     assert es.frozen == frozen_names
     # the routing targets feed frozen I2..I5: implicitly protected
     assert {"NP3", "NP3.R2", "NP4.o1", "NP4.o2"} <= es.protected
-    es.optimize(fitness, 50)
+    for _ in range(50):
+        es.tell(fitness(es.ask()))
     assert es.generation == 50
     ref = es.frozen_part(initial)
     best, _ = es.best
@@ -148,7 +149,7 @@ def two_equal_networks() -> tuple[Network, Network]:
 @pytest.mark.parametrize("costs", [(0.1, 0.01), (0.0, 0.0)])
 def test_size_cost_makes_the_smaller_of_two_equal_networks_win(costs):
     big, small = two_equal_networks()
-    cfg = ENS3Config(population=2, neuron_cost=costs[0], synapse_cost=costs[1])
+    cfg = ENS3Config(popsize=2, neuron_cost=costs[0], synapse_cost=costs[1])
     es = ENS3([big, small], cfg, frozen={"inputs"}, seed=0, protected={"out"})
     assert network_size(big, es.is_evolvable, es.protected) == (1, 2)
     assert es.size(small) == (0, 1)
@@ -168,7 +169,7 @@ def test_size_cost_makes_the_smaller_of_two_equal_networks_win(costs):
 
 def test_the_cost_outweighs_a_smaller_gain_in_raw_fitness():
     big, small = two_equal_networks()
-    cfg = ENS3Config(population=2, neuron_cost=0.1, synapse_cost=0.01)
+    cfg = ENS3Config(popsize=2, neuron_cost=0.1, synapse_cost=0.01)
     es = ENS3([big, small], cfg, frozen={"inputs"}, seed=0, protected={"out"})
     es.tell([1.05, 1.0])  # big is better raw, worse penalised (0.93 < 0.99)
     assert same(es.best[0], small) and same(es.population[0], small)
@@ -177,7 +178,8 @@ def test_the_cost_outweighs_a_smaller_gain_in_raw_fitness():
 # -- 4. checkpoints ----------------------------------------------------------------------------
 def test_state_restores_bit_for_bit():
     def run(es: ENS3, generations: int) -> None:
-        es.optimize(xnor_fitness, generations)
+        for _ in range(generations):
+            es.tell(xnor_fitness(es.ask()))
 
     a = ENS3(empty_xnor(), XNOR_CONFIG, frozen={"inputs"}, seed=7, protected={"out"})
     run(a, 5)
@@ -199,7 +201,7 @@ def test_state_restores_bit_for_bit():
 
 
 def test_reevaluated_elite_is_asked_again():
-    cfg = ENS3Config(population=4, reevaluate_elite=True)
+    cfg = ENS3Config(popsize=4, reevaluate_elite=True)
     es = ENS3(empty_xnor(), cfg, frozen={"inputs"}, seed=2, protected={"out"})
     es.tell([0.0, 1.0, 2.0, 3.0])
     asked = es.ask()
@@ -209,7 +211,7 @@ def test_reevaluated_elite_is_asked_again():
 
 
 def test_ask_is_a_fixed_list_of_copies():
-    es = ENS3(empty_xnor(), ENS3Config(population=6), frozen={"inputs"}, seed=1)
+    es = ENS3(empty_xnor(), ENS3Config(popsize=6), frozen={"inputs"}, seed=1)
     first, again = es.ask(), es.ask()
     assert len(first) == 6 and all(same(x, y) for x, y in zip(first, again, strict=True))
     first[0].add_neuron("junk", "tanh")
@@ -235,21 +237,21 @@ def test_bad_input_raises_clear_errors():
     with pytest.raises(ValueError, match="unknown protected"):
         ENS3(net, frozen=FROZEN, protected={"NP9"})
     for field, value in [("p_weight", 1.5), ("p_insert_neuron", -0.1), ("p_split", 2)]:
-        with pytest.raises(ValueError, match=f"{field} must be a number in \\[0.0, 1.0\\]"):
+        with pytest.raises(ValueError, match=rf"{field}\n  Input should be (less|greater) than"):
             ENS3Config(**{field: value})
-    with pytest.raises(ValueError, match="population must be an integer >= 2"):
-        ENS3Config(population=1)
+    with pytest.raises(ValueError, match="popsize\n  Input should be greater than or equal to 2"):
+        ENS3Config(popsize=1)
     with pytest.raises(ValueError, match="selection_pressure"):
         ENS3Config(selection_pressure=2.5)
-    with pytest.raises(ValueError, match="elite must be < population"):
-        ENS3Config(population=4, elite=4)
+    with pytest.raises(ValueError, match=r"elite\n  Value error, must be < popsize \(4\), got 4"):
+        ENS3Config(popsize=4, elite=4)
     with pytest.raises(ValueError, match="transfers"):
         ENS3Config(transfers=("relu",))
     with pytest.raises(ValueError, match="'cpg' is a frozen module"):
         ENS3(net, ENS3Config(module="cpg"), frozen=FROZEN)
-    with pytest.raises(ValueError, match="3 initial networks for a population of 2"):
-        ENS3([net, net, net], ENS3Config(population=2))
-    es = ENS3(empty_xnor(), ENS3Config(population=4), frozen={"inputs"}, seed=0)
+    with pytest.raises(ValueError, match="3 initial networks for a popsize of 2"):
+        ENS3([net, net, net], ENS3Config(popsize=2))
+    es = ENS3(empty_xnor(), ENS3Config(popsize=4), frozen={"inputs"}, seed=0)
     with pytest.raises(ValueError, match="expects 4 fitness values"):
         es.tell([1.0, 2.0, 3.0])
     with pytest.raises(ValueError, match="finite; NaN or inf at positions \\[2\\]"):
@@ -257,3 +259,25 @@ def test_bad_input_raises_clear_errors():
     assert es.generation == 0
     with pytest.raises(RuntimeError, match="no fitness"):
         _ = es.best
+
+
+def test_ens3_is_a_strategy_and_restores_states_saved_with_population():
+    """ENS3 has the interface of the other strategies (tell returns None; leader: what its
+    selection ranks first) and restores states saved before ``population`` was ``popsize``."""
+    from evolve.strategies import STRATEGIES, Strategy
+
+    assert STRATEGIES["ens3"] is ENS3 and issubclass(ENS3, Strategy)
+    es = ENS3(empty_xnor(), ENS3Config(popsize=6), frozen={"inputs"}, seed=4, protected={"out"})
+    assert es.tell(xnor_fitness(es.ask())) is None
+    lead, f = es.leader()
+    best, raw = es.best
+    assert same(lead, best) and f == raw  # one generation: the leader is the best so far
+    assert es.rank_key(lead, f) == (es.best_penalised, -float(sum(es.size(lead))))
+    old = pickle.loads(pickle.dumps(es.state()))
+    old["config"]["population"] = old["config"].pop("popsize")
+    b = ENS3.from_state(old)
+    assert b.config == es.config
+    for s in (es, b):
+        s.tell(xnor_fitness(s.ask()))
+    assert [topology_key(n) for n in es.ask()] == [topology_key(n) for n in b.ask()]
+    assert same(es.leader()[0], b.leader()[0])

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pickle
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -61,3 +62,35 @@ def test_bad_input() -> None:
         s.tell([0.0])
     with pytest.raises(ValueError, match="NaN"):
         s.tell([np.nan] * s.default_popsize)
+
+
+def test_one_interface_and_a_registry_by_name() -> None:
+    """Every strategy is registered under its config name, with the same methods; the config's
+    strategy section is the union of their Settings; a run never asks which one it holds."""
+    import inspect
+
+    from evolve.config import resolve
+    from evolve.ens3 import ENS3
+    from evolve.strategies import STRATEGIES, Strategy
+
+    assert STRATEGIES == {"random": RandomSearch, "cmaes": CMAES, "ens3": ENS3}
+    for name, cls in STRATEGIES.items():
+        assert issubclass(cls, Strategy) and not inspect.isabstract(cls)
+        assert cls.Settings().name == name
+        task = {"env_id": "AmosWD06-v0", "controller": "sensor" if name == "ens3" else "forward"}
+        cfg = resolve({"task": task, "strategy": {"name": name}})
+        assert type(cfg.strategy) is cls.Settings
+    run_py = (Path(__file__).resolve().parents[1] / "evolve" / "run.py").read_text()
+    assert "structure" not in run_py and '"ens3"' not in run_py and '"cmaes"' not in run_py
+
+
+@pytest.mark.parametrize("cls", [CMAES, RandomSearch])
+def test_leader_is_the_generation_best_and_tell_returns_none(cls) -> None:
+    s = CMAES(np.full(3, 0.5), popsize=6, seed=1) if cls is CMAES else RandomSearch(3, 6, 1)
+    xs = s.ask()
+    f = [_sphere(x) for x in xs]
+    assert s.tell(f) is None
+    x, fx = s.leader()
+    i = int(np.argmax(f))
+    assert np.array_equal(x, xs[i]) and fx == f[i] and s.rank_key(x, fx) == (f[i],)
+    assert s.phenotype(x) is x  # without a problem, a candidate is its unit point

@@ -118,6 +118,30 @@ def legs_help() -> str:
     return "; ".join(f"{name}: {', '.join(legs)}" for name, legs in ROBOT_LEGS.items())
 
 
+def params_file(text: str) -> str:
+    """A parameter file whose values are the whole controller: params-v1, or a ``best.json``
+    whose network did not evolve (one with a network is refused, naming ``from_best``: its
+    values alone would run the paper's network). For commands that run the paper's network."""
+    from amos_gym.control.policies import load_params
+
+    try:
+        load_params(text)
+    except (OSError, ValueError) as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+    return text
+
+
+def controller_file(text: str) -> str:
+    """A params-v1 file or any ``best.json`` (with its evolved network, if it has one)."""
+    from amos_gym.neural.best import is_best_file, load_best
+
+    try:
+        load_best(text) if is_best_file(text) else params_file(text)
+    except (OSError, ValueError) as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+    return text
+
+
 def fail(args: argparse.Namespace, message: str) -> None:
     """Report a bad combination of arguments as argparse does: one line, exit status 2."""
     parser = getattr(args, "_parser", None)
@@ -125,3 +149,22 @@ def fail(args: argparse.Namespace, message: str) -> None:
         sys.stderr.write(f"error: {message}\n")
         raise SystemExit(2)
     parser.error(message)
+
+
+def add_evolve_arguments(p: argparse.ArgumentParser) -> None:
+    """The arguments of ``amos evolve`` (= ``python -m evolve.cli``); here, not in ``evolve/``,
+    so that ``amos --help`` never imports the toolkit and the toolkit never imports
+    ``amos_gym.commands.evolve``."""
+    p.formatter_class = argparse.ArgumentDefaultsHelpFormatter
+    p.add_argument("config", nargs="?", help="YAML config (see configs/); not with --resume")
+    p.add_argument("--out", help="run folder (default: runs/<config name>)")
+    p.add_argument("--backend", choices=("serial", "process", "ray"), help="override backend.name")
+    p.add_argument("--workers", type=positive_int, help="override backend.workers")
+    p.add_argument("--address", help="Ray cluster address (backend ray)")
+    p.add_argument("--seed", type=nonnegative_int, help="override seed")
+    p.add_argument("--resume", metavar="RUN_DIR", help="continue the run in RUN_DIR exactly")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a config value, e.g. strategy.sigma0=0.3")  # fmt: skip
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--schema", action="store_true",
+                   help="print the config's JSON schema and exit")  # fmt: skip

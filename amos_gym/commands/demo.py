@@ -20,7 +20,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--arena", type=A.nonnegative_int, default=0, help="arena seed (>= 0)")
     p.add_argument("--seconds", type=A.seconds, default=40.0, help="simulated seconds")
     p.add_argument("--out", default="out/demo", help="output folder")
-    p.add_argument("--params", help="JSON parameter file (amos-gym/params-v1)")
+    p.add_argument("--params", type=A.controller_file, help="params-v1 JSON or a best.json")
     p.add_argument(
         "--sensor-noise", type=A.nonnegative_float, default=0.0, help="IR and UD noise std (>= 0)"
     )

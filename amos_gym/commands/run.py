@@ -30,7 +30,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="simulated seconds, shared equally by the patterns of a sequence",
     )
     p.add_argument("--seed", type=A.nonnegative_int, default=0, help="episode seed (>= 0)")
-    p.add_argument("--params", help="JSON parameter file (amos-gym/params-v1)")
+    p.add_argument("--params", type=A.params_file, help="params-v1 JSON (or a best.json)")
     p.add_argument("--video", help="write an MP4 video here")
     p.add_argument("--plot", help="write the joint-signal and gait figure (PNG) here")
     p.add_argument(

@@ -12,7 +12,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--robot", type=A.robot, default="wd06", help=f"robot: {', '.join(A.ROBOT_NAMES)}"
     )
-    p.add_argument("--params", help="JSON parameter file (amos-gym/params-v1)")
+    p.add_argument("--params", type=A.params_file, help="params-v1 JSON (or a best.json)")
     p.add_argument(
         "--seconds", type=A.seconds, default=20.0, help="measured simulated seconds per action"
     )

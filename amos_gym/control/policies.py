@@ -18,7 +18,7 @@ import numpy as np
 
 from amos_gym.contract import SENSOR_NAMES
 from amos_gym.neural import LocomotionController, Network, ParameterSet, SensorDrivenController
-from amos_gym.neural.best import is_best_file, load_best
+from amos_gym.neural.best import best_params, is_best_file, load_best
 from amos_gym.robots import RobotSpec, get_robot
 
 ParamsArg = ParameterSet | str | Path | Mapping[str, float] | None
@@ -28,7 +28,9 @@ NetworkArg = Network | Sequence[Network] | None
 
 def load_params(params: ParamsArg) -> ParameterSet:
     """A ParameterSet from None (the defaults), a ParameterSet, a dict, or a JSON path: a
-    params-v1 file or an evolution run's ``best.json`` (its values)."""
+    params-v1 file or an evolution run's ``best.json`` (its values; a ``best.json`` with an
+    evolved network is refused: its values alone would run the paper's network, see
+    ``from_best``)."""
     if params is None:
         return ParameterSet()
     if isinstance(params, ParameterSet):
@@ -36,7 +38,7 @@ def load_params(params: ParamsArg) -> ParameterSet:
     if isinstance(params, Mapping):
         return ParameterSet(params)
     if is_best_file(params):
-        return load_best(params).params
+        return best_params(params)
     return ParameterSet.from_json(Path(params))
 
 
@@ -61,17 +63,29 @@ class _Policy:
     ``params``: one parameter set for every env (None: the paper's, a ParameterSet, a JSON
     path or a dict), or an array (n_envs, P) of full parameter rows, one per env (a population;
     the policy then serves exactly n_envs envs). ``network``: an edited network (structure
-    evolution) for every env, or one per env of one topology.
+    evolution) for every env, or one per env of one topology. A ``best.json`` given as
+    ``params`` is the whole evolved controller: its values and, when the structure evolved, its
+    network (as :meth:`from_best`).
     """
 
     controller: LocomotionController | SensorDrivenController
 
     def __init__(self, robot: str, params: ParamsArg | np.ndarray, network: NetworkArg) -> None:
         self.robot = get_robot(robot)
+        source = None  # the best.json whose network this policy runs
         if isinstance(params, np.ndarray):
             if params.ndim != 2:
                 raise ValueError(f"parameter rows must have shape (n_envs, P), got {params.shape}")
             self.params, self._rows = ParameterSet(), np.asarray(params, dtype=float)
+        elif isinstance(params, str | Path) and is_best_file(params):
+            best = load_best(params)
+            if best.network is not None:
+                if network is not None:
+                    raise ValueError(f"{params} holds a network; give it or network=, not both")
+                if best.robot != self.robot.name:
+                    raise ValueError(f"{params} holds a network of {best.robot}, not {robot}")
+                network, source = best.network, params
+            self.params, self._rows = best.params, None
         else:
             self.params, self._rows = load_params(params), None
         nets = None if network is None or isinstance(network, Network) else list(network)
@@ -81,7 +95,16 @@ class _Policy:
                 raise ValueError(f"got {len(nets)} networks for {self._fixed} parameter rows")
             self._fixed = len(nets)
         self.network = nets if nets is not None else network
-        self.controller = self._make(self._fixed or 1)
+        try:
+            self.controller = self._make(self._fixed or 1)
+        except ValueError as e:
+            if source is None:
+                raise
+            raise ValueError(
+                f"{source}: its evolved network does not fit {type(self).__name__} ({e}); "
+                "load it with the policy of its controller (meta.task.controller), e.g. "
+                "SensorDrivenPolicy.from_best(path)"
+            ) from None
 
     @classmethod
     def from_best(cls, path: str | Path, **kwargs):

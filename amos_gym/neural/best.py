@@ -5,7 +5,13 @@ Written by evolution runs (``evolve/``) and read by the policies and by ``evalua
 - ``format``, ``format_version`` (1), ``robot`` (``wd06`` / ``wd08``);
 - ``values``: every controller parameter by name (as in ``amos-gym/params-v1``);
 - ``network``: the network graph (``Network.to_dict``) when the structure evolved, else null;
-- ``meta``: free information (task, fitness, held-out fitness, generation, run).
+- ``meta``: free information (task, fitness, held-out fitness, generation, run; for ENS3
+  also the selection score and the size cost).
+
+A file with a network is one controller: its values alone would run the paper's network with
+them. So every reader either takes both (:func:`load_best`, the policies' ``from_best`` and
+``params=``, ``evaluate`` with paths) or refuses such a file (:func:`best_params`, which the
+readers of parameter values alone go through).
 """
 
 from __future__ import annotations
@@ -52,6 +58,24 @@ def is_best_file(path: str | Path) -> bool:
         return json.loads(Path(path).read_text()).get("format") == FORMAT
     except (OSError, ValueError, AttributeError):
         return False
+
+
+def network_refusal(source: object) -> str:
+    """The message of a refused best.json with a network (names the readers that take both)."""
+    return (
+        f"{source} holds an evolved network (structure evolution); its values alone would run "
+        "the paper's network. Load the whole controller: LocomotionPolicy.from_best(path) / "
+        "SensorDrivenPolicy.from_best(path), evaluate(task, [path]) or load_best(path)"
+    )
+
+
+def best_params(source: str | Path) -> ParameterSet:
+    """The values of a ``best.json`` whose network did not evolve; a file with a network is
+    refused (ValueError naming ``from_best``)."""
+    best = load_best(source)
+    if best.network is not None:
+        raise ValueError(network_refusal(source))
+    return best.params
 
 
 def load_best(source: str | Path) -> Best:

@@ -63,7 +63,11 @@ def read_json(source: str | Path, fmt: str) -> dict:
         text = Path(source).read_text()
     data = json.loads(text)
     if data.get("format") != fmt:
-        raise ValueError(f"not an {fmt} file (format = {data.get('format')!r})")
+        hint = " (an evolved controller: load it with from_best / load_best)"
+        raise ValueError(
+            f"not an {fmt} file (format = {data.get('format')!r})"
+            + (hint if data.get("format") == "amos-gym/best" else "")
+        )
     return data
 
 
