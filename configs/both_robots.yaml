@@ -1,7 +1,7 @@
 # Experiment 3 (one parameter set for both robots): CMA-ES on the CPG and the motor layer, with
 # fitness the mean forward velocity of AMOS-WD06 and AMOS-WD08 (the paper's claim that one
-# structure serves both). Report: python -m evolve.report (docs/evolution.md).
-# amos evolve configs/both_robots.yaml --out runs/both_robots
+# structure serves both). Report: python -m evolve.report --out docs/evolution.md.
+# amos evolve configs/both_robots.yaml --out docs/evolution/both_robots
 name: both_robots
 seed: 0
 generations: 15

@@ -1,7 +1,7 @@
 # Experiment 2 (obstacle avoidance under noise), weights: CMA-ES on the NP3 and NP4 weights of
 # AMOS-WD06 in the obstacle arenas, IR noise sigma 0.05 on every reading. Report:
-# python -m evolve.report obstacles (docs/evolution.md).
-# amos evolve configs/obstacles_cmaes.yaml --out runs/obstacles_cmaes
+# python -m evolve.report --out docs/evolution.md.
+# amos evolve configs/obstacles_cmaes.yaml --out docs/evolution/obstacles_cmaes
 name: obstacles_cmaes
 seed: 0
 generations: 30

@@ -1,8 +1,8 @@
 # Experiment 2 (obstacle avoidance under noise), structure: ENS3 grows the preprocessing NP3 and
 # NP4 of AMOS-WD06 from empty modules (only their outputs NP3, NP3.R2, NP4.o1, NP4.o2 kept, as
 # the routing of Fig. 28 reads them), the rest of the network frozen, IR noise sigma 0.05.
-# Report: python -m evolve.report obstacles (docs/evolution.md).
-# amos evolve configs/obstacles_ens3.yaml --out runs/obstacles_ens3
+# Report: python -m evolve.report --out docs/evolution.md.
+# amos evolve configs/obstacles_ens3.yaml --out docs/evolution/obstacles_ens3
 name: obstacles_ens3
 seed: 0
 generations: 30

@@ -1,6 +1,6 @@
 # Experiment 1 (speed): evolve the CPG and the motor layer of AMOS-WD08 for forward walking with
-# CMA-ES, from the paper's values. Report: python -m evolve.report speed (docs/evolution.md).
-# amos evolve configs/speed_wd08.yaml --out runs/speed_wd08
+# CMA-ES, from the paper's values. Report: python -m evolve.report --out docs/evolution.md.
+# amos evolve configs/speed_wd08.yaml --out docs/evolution/speed_wd08
 name: speed_wd08
 seed: 0
 generations: 15

@@ -31,32 +31,33 @@ Terms used below:
 - *hidden*: evolvable, non-input, unprotected neurons (the deletable ones). The size of a
   network is ``(hidden neurons, evolvable synapses)`` (:func:`network_size`).
 
-Operators (applied to a copy of the parent in this order, each with its probability; an
-offspring that came out unchanged is varied again, up to 10 times):
+Operators (applied to a copy of the parent in this order, each with its probability, whose
+default is in :class:`ENS3Config`; an offspring that came out unchanged is varied again, up to
+10 times):
 
-========================  ======  ===========================================================
-``p_delete_neuron``       0.05    delete a random hidden neuron (with its synapses)
-``p_delete_synapse``      0.1     delete a random evolvable synapse
-``p_insert_neuron``       0.05    a new neuron ``ens3.n<k>`` (transfer drawn from ``transfers``,
-                                  bias ~ N(0, init_std), module ``module`` or its post's);
-                                  with ``p_split`` it splits an evolvable synapse pre -> post
-                                  into pre -> new (weight 1) -> post (the old weight), else it
-                                  gets one synapse from a random neuron and one into a random
-                                  evolvable non-input neuron, weights ~ N(0, init_std)
-``p_insert_synapse``      0.2     a new synapse between a random pre (any neuron) and a random
-                                  evolvable non-input post, weight ~ N(0, init_std)
-``p_weight``              0.2     per evolvable synapse: weight += N(0, sigma)
-``p_bias``                0.2     per evolvable non-input neuron: bias += N(0, sigma)
-========================  ======  ===========================================================
+========================  ==================================================================
+``p_delete_neuron``       delete a random hidden neuron (with its synapses)
+``p_delete_synapse``      delete a random evolvable synapse
+``p_insert_neuron``       a new neuron ``ens3.n<k>`` (transfer drawn from ``transfers``, bias
+                          ~ N(0, init_std), module ``module`` or its post's); with ``p_split``
+                          it splits an evolvable synapse pre -> post into pre -> new
+                          (weight 1) -> post (the old weight), else it gets one synapse from a
+                          random neuron and one into a random evolvable non-input neuron,
+                          weights ~ N(0, init_std)
+``p_insert_synapse``      a new synapse between a random pre (any neuron) and a random
+                          evolvable non-input post, weight ~ N(0, init_std)
+``p_weight``              per evolvable synapse: weight += N(0, sigma)
+``p_bias``                per evolvable non-input neuron: bias += N(0, sigma)
+========================  ==================================================================
 
 Every weight and bias an operator writes is a plain constant ``Ref(None, 0, c)`` clipped to
 ``[-w_max, w_max]``; a parameter reference (``Ref("np3.b_o")``) is resolved with ``params``
 when first perturbed. ``max_hidden`` and ``max_synapses`` bound the size (insertions are
 skipped at the limit). Modulations are never added or perturbed; they go with their synapse.
 
-Selection (one generation, after :meth:`ENS3.tell`): the N individuals are ranked by penalised
-fitness ``raw - neuron_cost * hidden - synapse_cost * synapses`` (higher is better; ties: the
-smaller network, then the earlier one). The ``elite`` best (default 1; 0: off) pass unchanged
+Selection (one generation, after :meth:`ENS3.tell`): the N = ``popsize`` individuals are ranked by
+penalised fitness ``raw - neuron_cost * hidden - synapse_cost * synapses`` (higher is better;
+ties: the smaller network, then the earlier one). The ``elite`` best (0: off) pass unchanged
 and keep their fitness (``reevaluate_elite``: measured again, for noisy tasks). The other
 N - elite places are offspring: rank r (0 = best) expects ``s - 2 (s - 1) r / (N - 1)``
 (linear ranking with selection pressure ``s`` in [1, 2], scaled to the free places), and the

@@ -264,9 +264,9 @@ class CMAES(Strategy):
     """CMA-ES (``cma``) on the unit cube, maximising, with optional IPOP/BIPOP restarts.
 
     ``x0`` is the start point (unit coordinates), ``sigma0`` the initial step size (unit
-    scale), ``popsize`` the population (None: cma's default 4 + 3 ln n). ``restarts``:
-    ``None``, ``"ipop"`` or ``"bipop"``, at most ``max_restarts`` times, when cma's own stop
-    criteria fire (``tolfun``, ``tolx``, ... with cma's defaults).
+    scale), ``popsize`` the number of candidates per generation (None: cma's default
+    4 + 3 ln n). ``restarts``: ``None``, ``"ipop"`` or ``"bipop"``, at most ``max_restarts``
+    times, when cma's own stop criteria fire (``tolfun``, ``tolx``, ... with cma's defaults).
     """
 
     name = "cmaes"
