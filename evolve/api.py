@@ -65,15 +65,16 @@ def evolve(
     cfg = config if isinstance(config, EvolveConfig) else resolve(config)
     out = Path(out)
     if resume and (out / CHECKPOINT).is_file():
-        run = Run.resume(out, backend)
+        _, saved = Run.load_checkpoint(out)
         mine = cfg.model_dump(mode="json", exclude={"backend"})
-        theirs = run.cfg.model_dump(mode="json", exclude={"backend"})
+        theirs = saved.model_dump(mode="json", exclude={"backend"})
         if mine != theirs:
             diff = sorted(k for k in mine if mine[k] != theirs.get(k))
             raise ConfigError(
                 f"{out} holds a run of another config (differs in {', '.join(diff)}); "
                 "resume it with its own config or choose another folder"
             )
+        run = Run.resume(out, backend)
     else:
         run = Run.create(cfg, out, backend)
     best = run.run(progress=progress)

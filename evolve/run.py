@@ -134,12 +134,11 @@ class Run:
         atomic_write(out / "versions.json", json.dumps(versions(), indent=1))
         return run
 
-    @classmethod
-    def resume(cls, out: str | Path, backend: Any = None) -> Run:
-        """The run of the checkpoint in ``out`` (written by this version or the previous one,
-        whose config was a plain dict), ready to continue exactly."""
-        out = Path(out)
-        path = out / CHECKPOINT
+    @staticmethod
+    def load_checkpoint(out: str | Path) -> tuple[dict[str, Any], EvolveConfig]:
+        """(the checkpoint's state, its config) of the run folder ``out`` (a checkpoint of this
+        version or of the previous one, whose config was a plain dict)."""
+        path = Path(out) / CHECKPOINT
         if not path.is_file():
             raise FileNotFoundError(f"no checkpoint in {out} ({CHECKPOINT})")
         with open(path, "rb") as f:  # a file in the folder the user named
@@ -147,7 +146,14 @@ class Run:
         config = state["config"]
         if state.get("format") != CHECKPOINT_FORMAT:  # v1
             config = upgrade(config)
-        run = cls(resolve(config), out, backend)
+        return state, resolve(config)
+
+    @classmethod
+    def resume(cls, out: str | Path, backend: Any = None) -> Run:
+        """The run of the checkpoint in ``out``, ready to continue exactly."""
+        out = Path(out)
+        state, cfg = cls.load_checkpoint(out)
+        run = cls(cfg, out, backend)
         run.strategy = type(run.strategy).from_state(state["strategy"], run.problem)
         for k in ("rows", "evaluations", "env_steps", "wall", "best"):
             setattr(run, k, state[k])

@@ -76,6 +76,10 @@ BAD_ARGS = [
     (["train-np3", "--lr", "fast"], "--lr", "must be a number"),
     (["train-np3", "--seed", "-3"], "--seed", "must be >= 0"),
     (["params", "--json", "a.json", "--markdown"], "--markdown", "not allowed"),
+    (["evolve", "--workers", "0"], "--workers", "must be > 0"),
+    (["evolve", "--seed", "-1"], "--seed", "must be >= 0"),
+    (["evolve", "--backend", "cluster"], "--backend", "invalid choice"),
+    (["run", "--params", "no-such-file.json"], "--params", "No such file"),
 ]
 
 
@@ -110,7 +114,7 @@ def test_run_help_lists_choices_and_defaults(capsys):
 
 
 def test_every_command_help_shows_defaults(capsys):
-    for command in ("run", "demo", "table", "figures", "params", "train-np3"):
+    for command in ("run", "demo", "table", "figures", "params", "train-np3", "evolve"):
         with pytest.raises(SystemExit):
             main([command, "--help"])
         assert "(default:" in capsys.readouterr().out, command
