@@ -118,7 +118,7 @@ class ENS3Config(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    popsize: int = _i(50, "N, individuals per generation", 2)
+    popsize: int = _i(8, "N, individuals per generation", 2)
     selection_pressure: float = _f(1.5, "s in [1, 2]: expected offspring of the best", ge=1, le=2)
     elite: int = _i(1, "best individuals passed on unchanged (0: no elitism); < popsize", 0)
     reevaluate_elite: bool = Field(

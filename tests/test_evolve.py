@@ -110,6 +110,11 @@ def test_config_needs_a_task_and_checks_env_kwargs(tmp_path: Path) -> None:
         ConfigError, match=r"^strategy\.sigma0: unknown key \(valid: name, .*p_split"
     ):
         resolve(_with(task={"controller": "sensor"}, strategy={"name": "ens3", "sigma0": 0.1}))
+    for name in ("cmaes", "random", "ens3"):  # the YAML default of every strategy's popsize
+        ctrl = "sensor" if name == "ens3" else "forward"
+        assert (
+            resolve(_with(task={"controller": ctrl}, strategy={"name": name})).strategy.popsize == 8
+        )
     # every shipped evolution config resolves
     for path in sorted((REPO / "configs").glob("*.yaml")):
         if not path.name.startswith("bench"):
