@@ -82,12 +82,22 @@ def test_bench_configs_profiles_and_errors(tmp_path: Path) -> None:
     for patch, msg in [
         ({"evaluation": {"episods": 3}}, "evaluation.episods: unknown key"),
         ({"profile": "medium"}, "profile: must be one of"),
-        ({"budget": 0}, "budget: must be an integer >= 1"),
-        ({"contenders": {"x": {"kind": "dqn"}}}, "contenders.x.kind: must be one of"),
+        ({"budget": 0}, "budget: Input should be greater than or equal to 1"),
+        ({"budget": 2.5}, "budget: Input should be a valid integer"),
+        ({"contenders": {"x": {"kind": "dqn"}}}, "contenders.x.kind: Input should be 'paper'"),
         ({"contenders": {"x": {"kind": "paper", "tasks": ["moon"]}}}, "unknown task 'moon'"),
         ({"contenders": {"x": {"kind": "ppo", "hyperparams": "rl/none.yml"}}}, "not found"),
         ({"tasks": {"t": {"env_id": "AmosWD09-v0"}}}, "tasks.t.env_id: unknown id"),
         ({"tasks": {"t": {"env_id": "AmosWD06-v0", "controler": "x"}}}, "tasks.t.controler"),
+        (
+            {"tasks": {"t": {"env_id": "AmosWD06-v0", "env_kwargs": {"sensor_nosie": 0.1}}}},
+            r"tasks.t.env_kwargs: AmosWD06-v0 has no argument 'sensor_nosie' \(did you mean "
+            r"'sensor_noise'\?\); valid: robot, ",
+        ),
+        (
+            {"profiles": {"full": {"evaluation": {"episods": 3}}}},
+            r"profiles.full.evaluation.episods: unknown key \(valid: episodes, seed, arena_seed\)",
+        ),
         ({"conditions": {"gravity": [1.0]}}, "unknown argument 'gravity'"),
     ]:
         data = json.loads(json.dumps(base))
@@ -100,6 +110,28 @@ def test_bench_configs_profiles_and_errors(tmp_path: Path) -> None:
             data["contenders"] = {"paper": {"kind": "paper"}}
         with pytest.raises(ConfigError, match=msg):
             resolve(data, root)
+
+
+def test_bench_config_files_base_and_schema(tmp_path: Path) -> None:
+    from amos_gym.bench.config import BenchConfig
+
+    (tmp_path / "empty.yaml").write_text("")
+    with pytest.raises(ConfigError, match="empty"):
+        load_config(tmp_path / "empty.yaml")
+    # a base file relative to the file; profiles merge key by key, a grid is replaced whole
+    base = REPO / "configs" / "bench.yaml"
+    grid = "profiles: {quick: {conditions: {servo_latency: [1]}}}"
+    (tmp_path / "mine.yaml").write_text(f"base: {base}\nname: mine\n{grid}\n")
+    mine = load_config(tmp_path / "mine.yaml", "quick")
+    assert mine["name"] == "mine" and mine["conditions"] == {"servo_latency": [1]}
+    assert mine["budget"] == load_config(REPO / "configs" / "bench_quick.yaml")["budget"]
+    assert mine["contenders"]["ppo"]["hyperparams"] == "configs/rl/ppo.yml"  # the base's folder
+    (tmp_path / "loop.yaml").write_text("base: loop.yaml\n")
+    with pytest.raises(ConfigError, match="base configs form a loop"):
+        load_config(tmp_path / "loop.yaml")
+    schema = BenchConfig.model_json_schema()
+    assert {"tasks", "contenders", "profiles", "conditions"} <= set(schema["properties"])
+    assert schema["$defs"]["TaskSpec"]["additionalProperties"] is False
 
 
 # ---------------------------------------------------------------------------- conditions
@@ -317,6 +349,58 @@ def test_amos_bench_command_errors_name_the_problem(tmp_path: Path, capsys) -> N
     assert main(["bench", cfg, "--out", str(tmp_path / "x"), "--workers", "0"]) == 2
     assert "--workers must be >= 1" in capsys.readouterr().err
     assert not (tmp_path / "x").exists()  # nothing written for a refused command
+    # a misspelt env argument: exit 2, named with the valid ones, before any folder is written
+    bad_kw = yaml.safe_load(TINY)
+    bad_kw["tasks"]["walk"]["env_kwargs"] = {"servo_latncy": 1}
+    (tmp_path / "kw.yaml").write_text(yaml.safe_dump(bad_kw))
+    assert main(["bench", str(tmp_path / "kw.yaml"), "--out", str(tmp_path / "kw")]) == 2
+    err = capsys.readouterr().err
+    assert "tasks.walk.env_kwargs: AmosWD06-v0 has no argument 'servo_latncy'" in err
+    assert "did you mean 'servo_latency'" in err and "valid: robot, " in err
+    assert not (tmp_path / "kw").exists()
     (tmp_path / "bad.yaml").write_text("name: x\nbudget: -5\n")
     assert main(["bench", str(tmp_path / "bad.yaml")]) == 2
-    assert "budget: must be an integer >= 1" in capsys.readouterr().err
+    assert "budget: Input should be greater than or equal to 1" in capsys.readouterr().err
+
+
+PAPERS = """
+name: papers
+workers: 1
+evaluation: {episodes: 1, seed: 900}
+tasks:
+  walk: {env_id: AmosWD06-v0, seconds: 1.0, controller: forward}
+contenders:
+  paper: {kind: paper}
+  bias: {kind: paper, preset: np4_bias}
+  ablation: {kind: paper, preset: ablation}
+"""
+
+
+def test_ctrl_c_says_what_was_saved_and_how_to_resume(tmp_path: Path, monkeypatch, capsys) -> None:
+    from amos_gym.bench import suite
+    from amos_gym.cli import main
+
+    (tmp_path / "papers.yaml").write_text(PAPERS)
+    out = tmp_path / "out"
+    real = suite.run_job
+    calls = []
+
+    def ctrl_c_on_the_second_job(cfg, out_, job):
+        calls.append(job)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return real(cfg, out_, job)
+
+    monkeypatch.setattr(suite, "run_job", ctrl_c_on_the_second_job)
+    assert main(["bench", str(tmp_path / "papers.yaml"), "--out", str(out), "--quiet"]) == 130
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err
+    first = calls[0]
+    name = f"{first.task}/{first.contender}/{first.tag}"
+    assert f"1 of 3 jobs finished ({name}), saved in {out}" in err
+    assert err.strip().endswith(f"resume with: amos bench --resume {out}")
+    assert [p.name for p in (out / "eval" / "walk").iterdir()] == [first.contender]
+    assert not (out / "results.json").exists()
+    monkeypatch.setattr(suite, "run_job", real)
+    assert main(["bench", "--resume", str(out), "--quiet"]) == 0
+    assert json.loads((out / "results.json").read_text())["complete"]

@@ -2,13 +2,13 @@
 same way (:func:`amos_gym.rollout.evaluate` / :func:`~amos_gym.rollout.evaluate_policy`).
 
 A job is (task, contender, training seed); the paper's controllers have no training and one
-job each. A job trains (evolution through ``amos evolve`` in a child process, RL through
-:mod:`.agents`), then runs
-``evaluation.episodes`` deterministic episodes on the held-out seeds ``evaluation.seed + i``
-(and, on obstacle tasks, the held-out arenas ``evaluation.arena_seed + i``) under every
-robustness condition, and writes ``eval/<task>/<contender>/<seed>.json`` atomically. Jobs run
-on ``workers`` processes. A run that stopped is resumed by running the same folder again:
-finished jobs are skipped, unfinished training continues from its checkpoint.
+job each. A job trains (evolution through :func:`evolve.api.evolve`, RL through
+:mod:`.agents`), then runs ``evaluation.episodes`` deterministic episodes on the held-out
+seeds ``evaluation.seed + i`` (and, on obstacle tasks, the held-out arenas
+``evaluation.arena_seed + i``) under every robustness condition, and writes
+``eval/<task>/<contender>/<seed>.json`` atomically. Jobs run on ``workers`` processes. A run
+that stopped (Ctrl-C stops the running jobs at once) is resumed by running the same folder
+again: finished jobs are skipped, unfinished training continues from its checkpoint.
 
 Folder: ``config.yaml`` (resolved), ``train/<task>/<contender>/<seed>/`` (evolution run folders
 or RL training folders), ``eval/...``, then the report (:mod:`.report`).
@@ -17,6 +17,7 @@ or RL training folders), ``eval/...``, then the report (:mod:`.report`).
 from __future__ import annotations
 
 import json
+import signal
 import time
 import traceback
 from collections.abc import Callable
@@ -28,8 +29,8 @@ from typing import Any
 
 import numpy as np
 
-from amos_gym.bench import config as C
 from amos_gym.bench.conditions import conditions, key
+from amos_gym.bench.config import EVOLUTION, RL
 from amos_gym.records import write_json
 
 #: Metrics kept per episode (names of :data:`amos_gym.rollout.metrics.METRICS`).
@@ -96,15 +97,16 @@ def hyperparams(cfg: dict[str, Any], job: Job):
 
     c = cfg["contenders"][job.contender]
     env_id = cfg["tasks"][job.task]["env_id"]
-    hp = zoo.load(c["hyperparams"], C.RL[c["kind"]], env_id)
+    hp = zoo.load(c["hyperparams"], RL[c["kind"]], env_id)
     section = {**hp.raw, **c["override"], "n_timesteps": cfg["budget"]}
-    return zoo.parse(section, C.RL[c["kind"]], env_id)
+    return zoo.parse(section, RL[c["kind"]], env_id)
 
 
 def evolve_config(cfg: dict[str, Any], job: Job, steps: int) -> dict[str, Any]:
-    """The ``amos evolve`` config of an evolution job, its generations sized to the budget:
-    ``budget // ((popsize * seeds + 1) * steps)`` generations, each the population on the
-    training seeds and its best once more on one held-out seed."""
+    """The evolution config (:mod:`evolve.config` keys) of an evolution job, its generations
+    sized to the budget: ``budget // ((popsize * seeds + 1) * steps)`` generations, each
+    ``popsize`` candidates on the training seeds and the generation's best once more on one
+    held-out seed."""
     t, c = cfg["tasks"][job.task], cfg["contenders"][job.contender]
     kind, seed = c["kind"], int(job.seed)
     n = int(t["evolve"]["seeds"])
@@ -143,27 +145,13 @@ def evolve_config(cfg: dict[str, Any], job: Job, steps: int) -> dict[str, Any]:
 
 
 def _evolve(d: Path, ecfg: dict[str, Any]) -> dict[str, Any]:
-    """Run (or resume) ``amos evolve`` in ``d``, in its own process (``amos_gym`` never imports
-    :mod:`evolve`); ``{env_steps, wall_time}`` from its ``progress.csv``."""
-    import csv
-    import subprocess
-    import sys
+    """Run (or continue, from its checkpoint) the evolution ``ecfg`` in ``d`` through
+    :func:`evolve.api.evolve`; ``{env_steps, wall_time}`` of its result."""
+    from evolve.api import evolve
+    from evolve.config import resolve
 
-    import yaml
-
-    d.mkdir(parents=True, exist_ok=True)
-    if (d / "checkpoint" / "state.pkl").is_file():
-        args = ["--resume", str(d)]
-    else:
-        (d / "bench_input.yaml").write_text(yaml.safe_dump(ecfg, sort_keys=False))
-        args = [str(d / "bench_input.yaml"), "--out", str(d)]
-    proc = subprocess.run([sys.executable, "-m", "evolve.cli", *args, "--quiet"],
-                          capture_output=True, text=True)  # fmt: skip
-    if proc.returncode != 0:
-        raise RuntimeError(f"amos evolve {' '.join(args)} failed:\n{proc.stderr[-3000:]}")
-    with open(d / "progress.csv") as f:
-        last = list(csv.DictReader(f))[-1]
-    return {"env_steps": int(last["env_steps"]), "wall_time": float(last["wall_time"])}
+    res = evolve(resolve(ecfg), d, resume=True)
+    return {"env_steps": res.env_steps, "wall_time": round(res.wall_time, 3)}
 
 
 # ---------------------------------------------------------------------------- training
@@ -174,7 +162,7 @@ def train(cfg: dict[str, Any], out: Path, job: Job) -> dict[str, Any]:
         return {"env_steps": 0, "wall_time": 0.0}
     d = job.train_dir(out)
     task = eval_task(cfg, job, dict(cfg["tasks"][job.task]["env_kwargs"]))
-    if kind in C.EVOLUTION:
+    if kind in EVOLUTION:
         return _evolve(d, evolve_config(cfg, job, task.steps))
     from amos_gym.bench import agents
 
@@ -196,7 +184,7 @@ def _evaluator(cfg: dict[str, Any], out: Path, job: Job) -> Callable[[Any, list,
         params = variant(c["preset"])
         return lambda task, seeds, opts: evaluate(task, [params], seeds, threads=1, options=opts)
     d = job.train_dir(out)
-    if kind in C.EVOLUTION:
+    if kind in EVOLUTION:
         best = d / "best.json"
         return lambda task, seeds, opts: evaluate(task, [best], seeds, threads=1, options=opts)
     from amos_gym.bench import agents
@@ -252,8 +240,29 @@ def _worker(cfg: dict[str, Any], out: str, job: Job) -> tuple[Job, str | None]:
         return job, traceback.format_exc()
 
 
+def _ignore_ctrl_c() -> None:
+    """A pool worker leaves Ctrl-C to the main process, which stops it (:func:`_stop`)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _stop(pool: ProcessPoolExecutor) -> None:
+    """Cancel the waiting jobs and end the running ones now: every record is written
+    atomically, so a job killed half-way leaves its checkpoints and no eval record."""
+    pool.shutdown(wait=False, cancel_futures=True)
+    terminate = getattr(pool, "terminate_workers", None)  # Python >= 3.14
+    if terminate is not None:
+        terminate()
+        return
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    for proc in procs:
+        proc.terminate()
+    for proc in procs:
+        proc.join(10)
+
+
 def run(cfg: dict[str, Any], out: str | Path, progress: bool = True) -> list[tuple[Job, str]]:
-    """Every job of ``cfg`` not yet done in ``out``; returns the failures (job, traceback)."""
+    """Every job of ``cfg`` not yet done in ``out``; returns the failures (job, traceback). A
+    ``KeyboardInterrupt`` stops the running jobs and propagates (the folder resumes)."""
     from tqdm import tqdm
 
     out = Path(out)
@@ -261,24 +270,36 @@ def run(cfg: dict[str, Any], out: str | Path, progress: bool = True) -> list[tup
     failures: list[tuple[Job, str]] = []
     bar = tqdm(total=len(jobs(cfg)), initial=len(jobs(cfg)) - len(todo), unit="job",
                desc=cfg["name"], disable=None if progress else True)  # fmt: skip
-    if cfg["workers"] == 1:
-        results = (_worker(cfg, str(out), j) for j in todo)
-        for job, err in results:
-            bar.update()
-            if err:
-                failures.append((job, err))
-    else:
-        ctx = get_context("forkserver")
-        with ProcessPoolExecutor(cfg["workers"], mp_context=ctx) as pool:
-            futs = [pool.submit(_worker, cfg, str(out), j) for j in todo]
-            for fut in as_completed(futs):
-                job, err = fut.result()
-                bar.set_postfix_str(f"{job.task}/{job.contender}/{job.tag}")
+    try:
+        if cfg["workers"] == 1:
+            for j in todo:
+                job, err = _worker(cfg, str(out), j)
                 bar.update()
                 if err:
                     failures.append((job, err))
-    bar.close()
+        else:
+            ctx = get_context("forkserver")
+            pool = ProcessPoolExecutor(cfg["workers"], mp_context=ctx, initializer=_ignore_ctrl_c)
+            try:
+                futs = [pool.submit(_worker, cfg, str(out), j) for j in todo]
+                for fut in as_completed(futs):
+                    job, err = fut.result()
+                    bar.set_postfix_str(f"{job.task}/{job.contender}/{job.tag}")
+                    bar.update()
+                    if err:
+                        failures.append((job, err))
+            except BaseException:
+                _stop(pool)
+                raise
+            pool.shutdown()
+    finally:
+        bar.close()
     return failures
+
+
+def finished(cfg: dict[str, Any], out: str | Path) -> list[Job]:
+    """The jobs of ``cfg`` whose eval record is in ``out``."""
+    return [j for j in jobs(cfg) if j.eval_file(Path(out)).is_file()]
 
 
 def records(out: str | Path) -> list[dict[str, Any]]:
