@@ -81,6 +81,9 @@ def _walk(model: type[BaseModel], loc: Sequence[Any]) -> tuple[list[str], Any]:
             cur = m  # a union tag: not a key of the file
             continue
         parts.append(str(key))
+        if get_origin(cur) is dict:  # a mapping of the user's names to sections
+            cur = get_args(cur)[1] if len(get_args(cur)) == 2 else None
+            continue
         field = getattr(cur, "model_fields", {}).get(key) if isinstance(cur, type) else None
         cur = None if field is None else field.annotation
     return parts, cur

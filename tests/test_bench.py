@@ -88,7 +88,10 @@ def test_bench_configs_profiles_and_errors(tmp_path: Path) -> None:
         ({"contenders": {"x": {"kind": "paper", "tasks": ["moon"]}}}, "unknown task 'moon'"),
         ({"contenders": {"x": {"kind": "ppo", "hyperparams": "rl/none.yml"}}}, "not found"),
         ({"tasks": {"t": {"env_id": "AmosWD09-v0"}}}, "tasks.t.env_id: unknown id"),
-        ({"tasks": {"t": {"env_id": "AmosWD06-v0", "controler": "x"}}}, "tasks.t.controler"),
+        (
+            {"tasks": {"t": {"env_id": "AmosWD06-v0", "controler": "x"}}},
+            r"tasks.t.controler: unknown key \(valid: env_id, seconds, controller, ",
+        ),
         (
             {"tasks": {"t": {"env_id": "AmosWD06-v0", "env_kwargs": {"sensor_nosie": 0.1}}}},
             r"tasks.t.env_kwargs: AmosWD06-v0 has no argument 'sensor_nosie' \(did you mean "
