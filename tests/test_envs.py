@@ -444,3 +444,111 @@ def test_foot_contacts_read_well_inside_their_range_in_a_normal_gait(robot: str)
     fc = tr.foot_contacts[50:]
     assert fc.max() < 0.9 and 0.05 < fc.mean() < 0.5
     np.testing.assert_allclose(fc.sum(axis=1).mean(), 1.0, atol=0.25)  # the feet carry the robot
+
+
+# ------------------------------------------------------------------ arguments
+def test_unknown_argument_names_it_and_the_valid_ones() -> None:
+    from amos_gym.envs.arguments import UnknownArgumentError, check_env_kwargs
+    from amos_gym.rollout import Task
+
+    valid = r"'foo'; valid: robot, progress_weight, .*sensor_noise"
+    with pytest.raises(UnknownArgumentError, match="AmosObstaclesEnv has no argument " + valid):
+        gym.make("AmosWD06Obstacles-v0", foo=1)
+    with pytest.raises(UnknownArgumentError, match=valid + r".*threads, render_mode") as err:
+        gym.make_vec("AmosWD06Obstacles-v0", num_envs=2, foo=1)
+    assert isinstance(err.value, ValueError) and isinstance(err.value, TypeError)
+    with pytest.raises(UnknownArgumentError, match=valid):
+        gym.make_vec("AmosWD06Obstacles-v0", num_envs=2, vectorization_mode="sync", foo=1)
+    with pytest.raises(ValueError, match="did you mean 'sensor_noise'"):
+        gym.make("AmosWD06-v0", sensor_nosie=0.1)
+    with pytest.raises(UnknownArgumentError, match="'camera'"):
+        gym.make_vec("AmosWD08Escape-v0", num_envs=2, camera="track")  # the vector env has none
+    with pytest.raises(UnknownArgumentError, match="AmosWD06-v0 has no argument 'foo'"):
+        Task("AmosWD06-v0", seconds=1.0, env_kwargs={"foo": 1})
+    check_env_kwargs("AmosWD06-v0", {"command": "forward", "render_mode": None})
+    with pytest.raises(ValueError, match="'render_mode'"):
+        check_env_kwargs("AmosWD06-v0", {"render_mode": None}, rendering=False)
+
+
+def test_task_steps_compile_nothing(monkeypatch) -> None:
+    import amos_gym.envs.core as core
+    from amos_gym.rollout import Task
+
+    def compile_(*args, **kwargs):
+        raise AssertionError("Task.steps compiled a scene")
+
+    monkeypatch.setattr(core, "build_model", compile_)
+    monkeypatch.setattr(core, "shared_model", compile_)
+    assert Task("AmosWD06-v0", seconds=2.5).steps == 62  # round(62.5): dt = 0.04 s
+    assert Task("AmosWD08Reflex-v0", seconds=2.5, env_kwargs={"frame_skip": 4}).steps == 125
+    monkeypatch.undo()
+    env = gym.make("AmosWD08Reflex-v0", frame_skip=4)
+    assert round(2.5 / env.unwrapped.dt) == 125
+    env.close()
+
+
+# ------------------------------------------------------------------ the step's parts
+@pytest.mark.parametrize("env_id", IDS)
+def test_reward_is_the_sum_of_its_named_terms(env_id: str) -> None:
+    """The task's terms, then reward_ctrl and reward_contact, added in that order."""
+    env = gym.make(env_id, contact_cost_weight=0.05)
+    env.reset(seed=1)
+    env.action_space.seed(1)
+    for _ in range(20):
+        _, reward, _, _, info = env.step(env.action_space.sample())
+        names = [k for k in info if k.startswith("reward_")]
+        assert len(names) >= 3 and names[-2:] == ["reward_ctrl", "reward_contact"]
+        total = info[names[0]]
+        for name in names[1:]:
+            total += info[name]
+        assert reward == total
+    env.close()
+
+
+def test_scenario_holds_options_only_and_serves_several_rows() -> None:
+    """Per-episode state lives in each Rows' state; the scenario is never written."""
+    from amos_gym.envs.core import Rows
+    from amos_gym.envs.obstacles import ObstaclesScenario
+
+    scenario = ObstaclesScenario(sensor_noise=0.05)
+    options = dict(vars(scenario))
+    a, b = Rows(scenario, 2), Rows(scenario, 3)
+    assert a.state is not b.state and a.state.stuck is not b.state.stuck
+    a.reset(np.arange(2), [np.random.default_rng(s) for s in (4, 5)])
+    b.reset(np.arange(3), [np.random.default_rng(s) for s in (4, 7, 8)])
+    act = np.zeros((3, 18))
+    for _ in range(30):
+        oa, ra, *_, ia = a.step(np.arange(2), act[:2])
+        ob, rb, *_, ib = b.step(np.arange(3), act)
+        np.testing.assert_array_equal(oa[0], ob[0])
+        assert ra[0] == rb[0] and ia["path_length"][0] == ib["path_length"][0]
+    assert a.state.arenas[0].seed == b.state.arenas[0].seed != b.state.arenas[1].seed
+    assert vars(scenario).keys() == options.keys()
+    assert all(vars(scenario)[k] is v for k, v in options.items())
+    a.close()
+    b.close()
+
+
+def test_step_and_reset_info_carry_what_a_trace_needs() -> None:
+    env = gym.make("AmosWD06-v0", include_foot_contacts=False)
+    u = env.unwrapped
+    _, info = env.reset(seed=0)
+    assert info["robot"] == "wd06" and info["dt"] == u.dt and info["mass"] == u.mass
+    assert info["gravity"] == pytest.approx(9.81)
+    assert info["action_names"] == u.action_names and info["leg_names"] == u.leg_names
+    assert "foot_contacts" not in u.observation_structure
+    for _ in range(10):
+        _, _, _, _, info = env.step(env.action_space.sample())
+        assert info["foot_contacts"] == tuple(u.reading("foot_contacts"))
+    assert max(info["foot_contacts"]) > 0
+    env.close()
+
+
+def test_the_env_maps_actions_by_the_robot() -> None:
+    """One activation map: the env's servo targets are ``RobotSpec.activation_to_target``."""
+    env = gym.make("AmosWD08-v0")
+    u = env.unwrapped
+    a = np.random.default_rng(0).uniform(-1.5, 1.5, 24)
+    np.testing.assert_array_equal(u.activation_to_target(a), u.robot.activation_to_target(a))
+    np.testing.assert_array_equal(u.robot.activation_to_target(np.zeros(24)), u.robot.act_mid)
+    env.close()

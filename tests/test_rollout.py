@@ -219,3 +219,39 @@ def test_network_candidates_equal_their_single_env_runs() -> None:
     other.remove_neuron("NP3.h2")
     with pytest.raises(ValueError, match=r"NP3\.h2"):
         evaluate(task, [nets[0], other], seeds=[4])
+
+
+def test_one_recorder_builds_every_trace() -> None:
+    """Only the recorder constructs a Trace in amos_gym, so a metric is recorded one way."""
+    import re
+    from pathlib import Path
+
+    root = Path(M.__file__).parents[1]  # amos_gym/
+    sites = [
+        f"{path.relative_to(root)}:{n}"
+        for path in sorted(root.rglob("*.py"))
+        for n, line in enumerate(path.read_text().splitlines(), 1)
+        if re.search(r"\bTrace\(", line) and not line.lstrip().startswith(("class ", "#"))
+    ]
+    assert len(sites) == 1 and sites[0].startswith("rollout/recorder.py"), sites
+
+
+def test_trace_foot_contacts_do_not_depend_on_the_observation() -> None:
+    """The recorder takes the foot contacts from the step's info, observed or not."""
+
+    class Hold:
+        def reset(self) -> None:
+            pass
+
+        def predict(self, obs, deterministic=True):
+            return np.zeros(18), None
+
+    traces = []
+    for include in (True, False):
+        env = gym.make("AmosWD06-v0", max_episode_steps=40, include_foot_contacts=include)
+        traces.append(run_episode(env, Hold(), 0))
+        env.close()
+    np.testing.assert_array_equal(traces[0].foot_contacts, traces[1].foot_contacts)
+    assert traces[0].foot_contacts.max() > 0 and traces[0].steps == 40
+    assert "foot_contacts" in traces[0].observations
+    assert "foot_contacts" not in traces[1].observations

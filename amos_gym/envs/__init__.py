@@ -44,7 +44,7 @@ ROBOTS: tuple[str, ...] = ("wd06", "wd08")
 
 def env_ids() -> list[str]:
     """Every registered id, e.g. ``AmosWD06-v0``."""
-    return [f"Amos{r.upper()}{task}-v0" for task in TASKS for r in ROBOTS]
+    return [f"Amos{robot.upper()}{task}-v0" for task in TASKS for robot in ROBOTS]
 
 
 def register_envs() -> None:

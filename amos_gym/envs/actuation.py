@@ -13,23 +13,20 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from amos_gym.envs.scene import SceneIndex
+from amos_gym.envs.scene import TAIL, SceneIndex
 
 
 class Actuation:
     """Checks action rows and maps them onto servo targets (see the module docstring)."""
 
     def __init__(self, model: mujoco.MjModel, index: SceneIndex, drive_tail: bool) -> None:
-        r = index.robot
-        self.names: tuple[str, ...] = tuple(r.motor_names) + (
-            ("tail_yaw", "tail_pitch") if drive_tail else ()
-        )
+        self.robot = robot = index.robot
+        self.names: tuple[str, ...] = tuple(robot.motor_names) + (TAIL if drive_tail else ())
         self.n = len(self.names)
-        mid = 0.5 * (np.asarray(r.act_high) + np.asarray(r.act_low))
-        half = 0.5 * (np.asarray(r.act_high) - np.asarray(r.act_low))
-        if drive_tail:
+        self.tail = drive_tail
+        if drive_tail:  # the tail's own linear map, onto its control (else joint) range
             lo, hi = [], []
-            for name in ("tail_yaw", "tail_pitch"):
+            for name in TAIL:
                 aid = model.actuator(name).id
                 if model.actuator_ctrllimited[aid]:
                     a, b = model.actuator_ctrlrange[aid]
@@ -37,15 +34,8 @@ class Actuation:
                     a, b = model.jnt_range[model.actuator_trnid[aid, 0]]
                 lo.append(a)
                 hi.append(b)
-            mid = np.r_[mid, 0.5 * (np.array(hi) + np.array(lo))]
-            half = np.r_[half, 0.5 * (np.array(hi) - np.array(lo))]
-        probe = np.linspace(-1.0, 1.0, 5)[:, None] * np.ones((1, r.n_joints))
-        if not np.allclose(
-            r.activation_to_target(probe), mid[: r.n_joints] + probe * half[: r.n_joints]
-        ):
-            raise ValueError(f"{r.title}: activation_to_target is not the linear map this env uses")
-        self.mid, self.half = mid, half
-        self.ids = index.act_ids
+            self.tail_mid = 0.5 * (np.array(hi) + np.array(lo))
+            self.tail_half = 0.5 * (np.array(hi) - np.array(lo))
 
     def check(self, actions: np.ndarray) -> np.ndarray:
         """Action rows (R, n) as float64; ValueError naming a wrong shape or NaN / inf entries."""
@@ -66,8 +56,13 @@ class Actuation:
         return a
 
     def targets(self, a: np.ndarray) -> np.ndarray:
-        """Servo targets (R, n) in rad of checked action rows (clipped to [-1, 1] first)."""
-        return np.clip(a, -1.0, 1.0) * self.half + self.mid
+        """Servo targets (R, n) in rad of checked action rows (clipped to [-1, 1] first): the
+        legs through ``RobotSpec.activation_to_target``, the tail through its own range."""
+        if not self.tail:
+            return self.robot.activation_to_target(a)
+        nj = self.robot.n_joints
+        tail = np.clip(a[:, nj:], -1.0, 1.0) * self.tail_half + self.tail_mid
+        return np.concatenate([self.robot.activation_to_target(a[:, :nj]), tail], axis=1)
 
 
 class ServoDelay:

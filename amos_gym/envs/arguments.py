@@ -1,9 +1,13 @@
 """The constructor arguments of every amos-gym id, and the one check of them.
 
-:func:`check_env_kwargs` is what ``gym.make(id, **kwargs)``, the vector env and the configs of
-``amos evolve`` / ``amos bench`` call, so that a misspelt argument (``sensor_nosie``) fails at
-once with a message that names it and lists the valid ones, instead of as a ``TypeError``
-inside ``Scenario.__init__`` (or inside a backend job).
+A task's options are the keyword arguments of its scenario class (``Scenario.__init__`` and the
+task's own, followed up the MRO through ``**kwargs``). :func:`check_task_kwargs` checks keyword
+arguments against a scenario class: ``AmosEnv`` (``gym.make(id, **kwargs)``) and the vector env
+(``gym.make_vec``) call it with their own class, ``rollout.Task`` and the configs of
+``amos evolve`` / ``amos bench`` through :func:`check_env_kwargs` with an id. A misspelt argument
+(``sensor_nosie``) fails at once with :class:`UnknownArgumentError`, whose message names it and
+lists the valid ones, instead of as a ``TypeError`` inside ``Scenario.__init__`` (or inside a
+backend job).
 """
 
 from __future__ import annotations
@@ -20,34 +24,51 @@ from gymnasium.envs.registration import load_env_creator
 RENDER_ARGUMENTS = ("render_mode", "width", "height", "camera")
 
 
-def _keywords(cls: type) -> list[str]:
-    """The keyword arguments of ``cls.__init__``, following ``**kwargs`` up the MRO."""
-    names: list[str] = []
+class UnknownArgumentError(TypeError, ValueError):
+    """An argument that the env does not take. A ``ValueError`` (a bad configuration) and a
+    ``TypeError`` (what Python raises for an unexpected keyword argument)."""
+
+
+def _parameters(cls: type) -> dict[str, inspect.Parameter]:
+    """The keyword parameters of ``cls.__init__``, following ``**kwargs`` up the MRO; a subclass's
+    parameter (its default) comes first."""
+    out: dict[str, inspect.Parameter] = {}
     for klass in cls.__mro__:
         init = klass.__dict__.get("__init__")
         if init is None:
             continue
         params = list(inspect.signature(init).parameters.values())[1:]  # self
-        names += [p.name for p in params if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)]
+        for p in params:
+            if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY):
+                out.setdefault(p.name, p)
         if not any(p.kind is p.VAR_KEYWORD for p in params):
             break
-    return list(dict.fromkeys(names))
+    return out
 
 
 def task_arguments(scenario_class: type) -> tuple[str, ...]:
     """The task options a scenario class takes (``robot`` included)."""
-    return tuple(_keywords(scenario_class))
+    return tuple(_parameters(scenario_class))
+
+
+def task_defaults(scenario_class: type) -> dict[str, Any]:
+    """Each task option of a scenario class with its default (the subclass's where it sets one)."""
+    return {name: p.default for name, p in _parameters(scenario_class).items()}
+
+
+def scenario_class_of(env_id: str) -> type:
+    """The scenario class of a registered amos-gym id (``ValueError`` for another id)."""
+    spec = gym.spec(env_id)  # raises for an unknown id
+    scenario_class = getattr(load_env_creator(spec.entry_point), "scenario_class", None)
+    if scenario_class is None:
+        raise ValueError(f"{env_id!r} is not an amos-gym environment")
+    return scenario_class
 
 
 def env_arguments(env_id: str) -> tuple[str, ...]:
     """Every keyword argument of ``gym.make(env_id, ...)``: the task's options, then the
     rendering ones."""
-    spec = gym.spec(env_id)  # raises for an unknown id
-    env_cls = load_env_creator(spec.entry_point)
-    scenario_class = getattr(env_cls, "scenario_class", None)
-    if scenario_class is None:
-        raise ValueError(f"{env_id!r} is not an amos-gym environment")
-    return (*task_arguments(scenario_class), *RENDER_ARGUMENTS)
+    return (*task_arguments(scenario_class_of(env_id)), *RENDER_ARGUMENTS)
 
 
 def unknown_message(what: str, bad: str, valid: tuple[str, ...]) -> str:
@@ -56,13 +77,24 @@ def unknown_message(what: str, bad: str, valid: tuple[str, ...]) -> str:
     return f"{what} has no argument {bad!r}{hint}; valid: {', '.join(valid)}"
 
 
-def check_env_kwargs(env_id: str, kwargs: Mapping[str, Any], *, rendering: bool = True) -> None:
-    """Raise ``ValueError`` naming the first key of ``kwargs`` that ``gym.make(env_id)`` does not
-    take, with the valid ones; ``rendering=False`` also refuses the rendering arguments (a
-    batched evaluation does not render)."""
-    valid = env_arguments(env_id)
-    if not rendering:
-        valid = tuple(v for v in valid if v not in RENDER_ARGUMENTS)
+def check_task_kwargs(
+    scenario_class: type,
+    kwargs: Mapping[str, Any],
+    what: str,
+    also: tuple[str, ...] = RENDER_ARGUMENTS,
+) -> None:
+    """Raise :class:`UnknownArgumentError` naming the first key of ``kwargs`` that is neither a
+    task option of ``scenario_class`` nor in ``also`` (the caller's own arguments), with the
+    valid ones; ``what`` names the caller in the message."""
+    valid = (*task_arguments(scenario_class), *also)
     for key in kwargs:
         if key not in valid:
-            raise ValueError(unknown_message(env_id, str(key), valid))
+            raise UnknownArgumentError(unknown_message(what, str(key), valid))
+
+
+def check_env_kwargs(env_id: str, kwargs: Mapping[str, Any], *, rendering: bool = True) -> None:
+    """Raise :class:`UnknownArgumentError` (a ``ValueError``) naming the first key of ``kwargs``
+    that ``gym.make(env_id)`` does not take, with the valid ones; ``rendering=False`` also refuses
+    the rendering arguments (a batched evaluation does not render)."""
+    also = RENDER_ARGUMENTS if rendering else ()
+    check_task_kwargs(scenario_class_of(env_id), kwargs, env_id, also)

@@ -20,6 +20,7 @@ from gymnasium import error, utils
 from gymnasium.envs.mujoco import MujocoEnv
 from gymnasium.spaces import Box
 
+from amos_gym.envs.arguments import check_task_kwargs
 from amos_gym.envs.core import Info, Rows, Scenario
 from amos_gym.envs.scene import TRACK_CAMERA, build_model, quat_yaw
 
@@ -45,7 +46,9 @@ class AmosEnv(MujocoEnv, utils.EzPickle):
 
     ``scenario_class`` is the task's :class:`~.core.Scenario`; every keyword argument except the
     rendering ones (``render_mode``, ``width``, ``height``, ``camera``) goes to it, and an
-    unknown one raises ``TypeError`` naming it.
+    unknown one raises :class:`~.arguments.UnknownArgumentError` (a ``TypeError`` and a
+    ``ValueError``) naming it and listing the valid ones. The episode's per-row state is
+    ``self.rows.state``.
     """
 
     scenario_class: type[Scenario] = Scenario
@@ -62,6 +65,7 @@ class AmosEnv(MujocoEnv, utils.EzPickle):
         camera: str | int | None = None,
         **kwargs: Any,
     ) -> None:
+        check_task_kwargs(self.scenario_class, kwargs, type(self).__name__)
         utils.EzPickle.__init__(
             self,
             robot=robot,
@@ -172,13 +176,13 @@ class AmosEnv(MujocoEnv, utils.EzPickle):
 
         With ``sensor_noise`` each call draws new noise from the env's RNG.
         """
-        r = self.rows
-        r.physics.capture(_ROW)
-        r.v[_ROW] = r.sensing.read(
-            r.physics.sensordata[_ROW], [self.np_random], r.task_values[_ROW]
+        rows = self.rows
+        rows.physics.capture(_ROW)
+        rows.readings[_ROW] = rows.sensing.read(
+            rows.physics.sensordata[_ROW], [self.np_random], rows.task_values[_ROW]
         )
-        r.obs[_ROW] = r.sensing.observation(r.v[_ROW])
-        return r.obs[0].copy()
+        rows.obs[_ROW] = rows.sensing.observation(rows.readings[_ROW])
+        return rows.obs[0].copy()
 
     def robot_pose(self) -> tuple[float, float, float]:
         """(x, y, yaw) of the trunk (m, m, rad) from the free joint."""
@@ -194,17 +198,17 @@ class AmosEnv(MujocoEnv, utils.EzPickle):
             raise KeyError(
                 f"no observation group {group!r}; groups: {tuple(self.rows.sensing.slices)}"
             )
-        return self.rows.v[0, sl].copy()
+        return self.rows.readings[0, sl].copy()
 
     @property
     def ir(self) -> np.ndarray:
         """The 7 IR readings in [0, 1] of the last step (FR, FL, R1, L1, R2, L2, RP)."""
-        return self.rows.sensing.ir(self.rows.v)[0].copy()
+        return self.rows.sensing.ir(self.rows.readings)[0].copy()
 
     @property
     def ud(self) -> float:
         """UD of the last step as observed (with sensor noise)."""
-        return float(self.rows.v[0, self.rows.sensing.slices["ud"].start])
+        return float(self.rows.readings[0, self.rows.sensing.slices["ud"].start])
 
     @property
     def ud_true(self) -> float:
@@ -214,7 +218,7 @@ class AmosEnv(MujocoEnv, utils.EzPickle):
     @property
     def joint_norm(self) -> np.ndarray:
         """Joint angles normalised by the action mapping, clipped to [-1, 1]."""
-        return self.rows.sensing.joint_norm(self.rows.v)[0].copy()
+        return self.rows.sensing.joint_norm(self.rows.readings)[0].copy()
 
     def activation_to_target(self, action: np.ndarray) -> np.ndarray:
         """Servo targets (rad) of motor outputs (clipped to [-1, 1])."""

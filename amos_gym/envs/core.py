@@ -1,41 +1,68 @@
 """The one step of every amos-gym env: R rows of one task on one compiled model.
 
-A :class:`Scenario` is a task's own part (its bodies, start state, per-step script, reward,
-options); :class:`Rows` runs R episodes of it side by side, each with its own ``MjData`` and its
-own random generator. A single env is ``Rows`` with R = 1 (:class:`amos_gym.envs.base.AmosEnv`),
-the vector env and the batched evaluator use larger R: the batch is a speed-up, never a second
+A :class:`Scenario` is a task: its options (set once in ``__init__`` and never written after),
+its bodies, and the hooks that reset, script, measure, reward and report its rows. What changes
+during episodes lives apart, in the :class:`TaskState` that :meth:`Scenario.init_state` makes for
+a :class:`Rows` (``rows.state``) and that the hooks take, so one scenario can serve any number of
+``Rows``. :class:`Rows` runs R episodes side by side, each with its own ``MjData`` and its own
+random generator. A single env is ``Rows`` with R = 1 (:class:`amos_gym.envs.base.AmosEnv`), the
+vector env and the batched evaluator use larger R: the batch is a speed-up, never a second
 implementation. :meth:`Rows.step` reads top to bottom:
 
 1. actuation: check the action rows, map them onto servo targets, delay them by the latency;
-2. the scenario's script (pursuer, flips) on the rows that have one;
+2. the scenario's script (``pre_step``: pursuer, flips) on the rows' state;
 3. physics: every row ``frame_skip`` x ``mj_step``, threads over rows (:mod:`.physics`);
-4. kinematics of the trunk, sensing with noise (:mod:`.sensing`), the common reward terms;
-5. the scenario's reward and termination; upside-down termination; divergence.
+4. kinematics of the trunk and sensing with noise (:mod:`.sensing`): the step's info (pose,
+   velocities, power, true UD, foot contacts);
+5. the scenario measures the step (``measure``: advances its state, adds its measurements);
+6. the reward: the scenario's named terms (``reward``), then the common ``reward_ctrl`` and
+   ``reward_contact``; the reward is the task's sum of its terms plus these two, in that order;
+7. termination (``terminated``: upside down unless the task turns it off), the task's info;
+8. divergence: a diverged row keeps its last pose and observation, gets reward 0, is truncated
+   and reports x, y as NaN.
+
+Every value of a step is in what it returns (obs, reward, terminated, truncated, info); the
+reset info adds the episode's constants (robot, dt, mass, gravity, action and leg names), so a
+recorder of episodes (:mod:`amos_gym.rollout.recorder`) needs nothing else.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from functools import cache
+from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 import mujoco
 import numpy as np
 
 from amos_gym.envs.actuation import Actuation, ServoDelay
+from amos_gym.envs.arguments import task_defaults
 from amos_gym.envs.physics import Physics
 from amos_gym.envs.scene import SceneIndex, build_model, edit_physics, quat_yaw, resolve_xml
 from amos_gym.envs.sensing import Sensing
-from amos_gym.robots import RobotSpec, get_robot
+from amos_gym.robots import RobotSpec, get_robot, ud_signal
 
 Info = dict[str, np.ndarray]
+
+#: True UD above which the trunk counts as upside down (``terminate_when_upside_down``).
+UPSIDE_DOWN = 0.75
+
+
+class TaskState:
+    """The per-row state of a task on the R rows of one :class:`Rows` (``rows.state``). The base
+    task has none; each task's state is a dataclass of arrays of length R (and the addresses of
+    the compiled model that its hooks use)."""
 
 
 class Scenario:
     """Options shared by every task, and the hooks a task overrides.
 
-    Per-row state lives in arrays of length R allocated by :meth:`bind`; the hooks take the
-    :class:`Rows` and the indices of the rows concerned.
+    The attributes are the task's options, set in ``__init__`` and never written after; the
+    per-row state is the :class:`TaskState` of :meth:`init_state`, which every per-row hook takes
+    with the :class:`Rows` and the indices of the rows concerned.
 
     ``floor_friction`` and ``trunk_mass_scale`` are physics variants of the compiled model
     (:func:`amos_gym.envs.scene.edit_physics`; the defaults keep the model bit for bit). Every
@@ -75,7 +102,7 @@ class Scenario:
             floor_friction = _positive("floor_friction", floor_friction, " (or None)")
         trunk_mass_scale = _positive("trunk_mass_scale", trunk_mass_scale)
         self.robot: RobotSpec = get_robot(robot)
-        self.xml_path = resolve_xml(xml_file if xml_file is not None else self.robot.scene_xml)
+        self.xml_path = scene_path(self.robot, xml_file)
         self.frame_skip = int(frame_skip)
         self.ctrl_cost_weight = float(ctrl_cost_weight)
         self.contact_cost_weight = float(contact_cost_weight)
@@ -83,14 +110,16 @@ class Scenario:
         self.sensor_noise = float(sensor_noise)
         self.servo_latency = int(servo_latency)
         self.drive_tail = bool(drive_tail)
-        self.include = {
-            "joint_angles": include_joint_angles,
-            "foot_contacts": include_foot_contacts,
-            "ir": include_ir,
-            "ud": include_ud,
-            "orientation": include_orientation,
-            "velocities": include_velocities,
-        }
+        self.include: Mapping[str, bool] = MappingProxyType(
+            {
+                "joint_angles": include_joint_angles,
+                "foot_contacts": include_foot_contacts,
+                "ir": include_ir,
+                "ud": include_ud,
+                "orientation": include_orientation,
+                "velocities": include_velocities,
+            }
+        )
         self.terminate_when_upside_down = bool(terminate_when_upside_down)
         self.max_qvel = float(max_qvel)
         self.floor_friction: float | None = floor_friction
@@ -115,30 +144,50 @@ class Scenario:
         return {}
 
     # -- per-row hooks ------------------------------------------------------------------------
-    def bind(self, rows: Rows) -> None:
-        """Allocate the per-row state for ``rows.n`` rows."""
+    def init_state(self, rows: Rows) -> TaskState:
+        """The per-row state of the task on ``rows`` (``rows.n`` rows of ``rows.model``)."""
+        return TaskState()
 
     def reset_row(
-        self, rows: Rows, r: int, qpos: np.ndarray, qvel: np.ndarray, options: Mapping[str, Any]
+        self,
+        state: TaskState,
+        rows: Rows,
+        row: int,
+        qpos: np.ndarray,
+        qvel: np.ndarray,
+        options: Mapping[str, Any],
     ) -> None:
-        """Adjust row r's start state (in place) and its mocap bodies; before ``mj_forward``.
-        Draw randomness from ``rows.rngs[r]`` only."""
+        """Restart ``row``'s state, adjust its start state (in place) and its mocap bodies;
+        before ``mj_forward``. Draw randomness from ``rows.rngs[row]`` only."""
 
-    def obs_values(self, r: int) -> np.ndarray:
-        """Row r's task-group values (constant within an episode), concatenated."""
+    def obs_values(self, state: TaskState, row: int) -> np.ndarray:
+        """The row's task-group values (constant within an episode), concatenated."""
         return np.zeros(0)
 
-    def pre_step(self, rows: Rows, idx: np.ndarray) -> None:
+    def pre_step(self, state: TaskState, rows: Rows, idx: np.ndarray) -> None:
         """Script applied before the physics of each control step (pursuer, flips)."""
 
+    def measure(self, state: TaskState, rows: Rows, idx: np.ndarray, info: Info) -> Info:
+        """Advance the rows' state by the step whose info is ``info`` (the kinematics and
+        sensing of step 4); return the task's measurements of the step, added to its info."""
+        return {}
+
     def reward(
-        self, rows: Rows, idx: np.ndarray, k: Info, a: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """(task reward, terminated) of the rows' step; adds its terms to the info ``k``."""
+        self, state: TaskState, rows: Rows, idx: np.ndarray, info: Info, action: np.ndarray
+    ) -> tuple[np.ndarray, Info]:
+        """(the task's reward, its named terms ``{"reward_<name>": ...}``) of the rows' step; the
+        reward is the sum of the terms in their order. Reads the state, never writes it."""
         raise NotImplementedError
 
-    def info(self, rows: Rows, idx: np.ndarray) -> Info:
-        """Task info of the rows, added to reset and step info."""
+    def terminated(self, state: TaskState, rows: Rows, idx: np.ndarray, info: Info) -> np.ndarray:
+        """Bool (len(idx),): the rows whose episode terminates after the step. Upside down (the
+        true UD above :data:`UPSIDE_DOWN`) if ``terminate_when_upside_down``."""
+        if self.terminate_when_upside_down:
+            return info["ud"] > UPSIDE_DOWN
+        return np.zeros(len(idx), dtype=bool)
+
+    def info(self, state: TaskState, idx: np.ndarray) -> Info:
+        """The task's info of the rows (from their state), added to reset and step info."""
         return {}
 
 
@@ -153,23 +202,43 @@ def _positive(name: str, value: Any, alternative: str = "") -> float:
     return x
 
 
+def scene_path(robot: RobotSpec, xml_file: str | Path | None) -> Path:
+    """The scene file of a task: ``xml_file`` (a path or a file in ``assets/``), else the
+    robot's scene."""
+    return resolve_xml(xml_file if xml_file is not None else robot.scene_xml)
+
+
+@cache
+def _timestep(xml_path: Path) -> float:
+    return float(mujoco.MjSpec.from_file(str(xml_path)).option.timestep)
+
+
+def control_dt(scenario_class: type[Scenario], kwargs: Mapping[str, Any]) -> float:
+    """The control period (s) of ``scenario_class(**kwargs)`` without building it or compiling
+    its scene: ``frame_skip`` (the argument, else the class's default) times the timestep of the
+    scene file (parsed, not compiled; a task's bodies and variants never change it)."""
+    options = {**task_defaults(scenario_class), **kwargs}
+    xml_path = scene_path(get_robot(options["robot"]), options.get("xml_file"))
+    return _timestep(xml_path) * int(options["frame_skip"])
+
+
 _MODELS: dict[tuple, mujoco.MjModel] = {}
 
 
-def shared_model(sc: Scenario, width: int = 640, height: int = 480) -> mujoco.MjModel:
+def shared_model(scenario: Scenario, width: int = 640, height: int = 480) -> mujoco.MjModel:
     """The compiled scene of a scenario, compiled once per process: a task's bodies depend on its
     class only, the physics variants are in the key, and stepping never writes to the model."""
     key = (
-        type(sc),
-        str(sc.xml_path),
-        sc.robot.name,
-        sc.floor_friction,
-        sc.trunk_mass_scale,
+        type(scenario),
+        str(scenario.xml_path),
+        scenario.robot.name,
+        scenario.floor_friction,
+        scenario.trunk_mass_scale,
         width,
         height,
     )
     if key not in _MODELS:
-        _MODELS[key] = build_model(sc.xml_path, sc.scene_edit, width, height)
+        _MODELS[key] = build_model(scenario.xml_path, scenario.scene_edit, width, height)
     return _MODELS[key]
 
 
@@ -188,32 +257,44 @@ class Rows:
     ) -> None:
         if int(n) < 1:
             raise ValueError(f"the number of rows must be >= 1, got {n}")
-        self.scenario = sc = scenario
+        self.scenario = scenario
         self.n = int(n)
-        self.robot = sc.robot
+        self.robot = robot = scenario.robot
         if model is None:
-            model = shared_model(sc, width, height)
+            model = shared_model(scenario, width, height)
         self.model = model
         self.datas = datas if datas is not None else [mujoco.MjData(model) for _ in range(self.n)]
-        self.index = SceneIndex.build(model, sc.robot, sc.drive_tail, sc.obstacle_geoms(model))
-        self.dt = float(model.opt.timestep) * sc.frame_skip
-        self.sensing = Sensing(model, self.index, sc.include, sc.obs_groups(), sc.sensor_noise)
-        self.actuation = Actuation(model, self.index, sc.drive_tail)
-        self.delay = ServoDelay(self.n, sc.servo_latency, len(self.index.act_ids))
+        self.index = index = SceneIndex.build(
+            model, robot, scenario.drive_tail, scenario.obstacle_geoms(model)
+        )
+        self.dt = float(model.opt.timestep) * scenario.frame_skip
+        self.sensing = Sensing(
+            model, index, scenario.include, scenario.obs_groups(), scenario.sensor_noise
+        )
+        self.actuation = Actuation(model, index, scenario.drive_tail)
+        self.delay = ServoDelay(self.n, scenario.servo_latency, len(index.act_ids))
         self.physics = Physics(
-            model, self.datas, self.index.qadr, self.index.act_ids, sc.frame_skip, threads
+            model, self.datas, index.qadr, index.act_ids, scenario.frame_skip, threads
         )
         self.rngs: list[np.random.Generator] = [np.random.default_rng(0)] * self.n
-        k = sum(size for size, _, _ in sc.obs_groups().values())
-        self.task_values = np.zeros((self.n, k))
-        self.v = np.zeros((self.n, self.sensing.n))  # every group of the last reading
+        task_width = sum(size for size, _, _ in scenario.obs_groups().values())
+        self.task_values = np.zeros((self.n, task_width))  # the task groups' values per row
+        self.readings = np.zeros((self.n, self.sensing.n))  # every group of the last reading
         self.obs = np.zeros((self.n, len(self.sensing.obs_low)))
         self.xy = np.zeros((self.n, 2))
         self.yaw = np.zeros(self.n)
         self.ud_true = np.zeros(self.n)
         self.steps = np.zeros(self.n, dtype=np.int64)  # control steps since the row's reset
-        self._max_qvel2 = sc.max_qvel**2
-        sc.bind(self)
+        self._max_qvel2 = scenario.max_qvel**2
+        self._constants: Info = {  # the episode constants of the reset info, per row
+            "robot": np.full(self.n, robot.name),
+            "dt": np.full(self.n, self.dt),
+            "mass": np.full(self.n, index.mass),
+            "gravity": np.full(self.n, index.gravity),
+            "action_names": np.tile(np.array(self.actuation.names), (self.n, 1)),
+            "leg_names": np.tile(np.array([leg.name for leg in robot.legs]), (self.n, 1)),
+        }
+        self.state = scenario.init_state(self)
 
     def close(self) -> None:
         self.physics.close()
@@ -231,36 +312,37 @@ class Rows:
     ) -> tuple[np.ndarray, Info]:
         """Start new episodes in rows ``idx`` with the generators ``rngs`` (one per row)."""
         idx = np.asarray(idx, dtype=np.intp)
-        m, ix, sc = self.model, self.index, self.scenario
-        s = sc.reset_noise_scale
-        for i, r in enumerate(idx.tolist()):
+        model, index, scenario, state = self.model, self.index, self.scenario, self.state
+        noise = scenario.reset_noise_scale
+        for i, row in enumerate(idx.tolist()):
             rng = rngs[i]
-            self.rngs[r] = rng
-            d = self.datas[r]
-            mujoco.mj_resetData(m, d)
-            qpos = ix.home_qpos.copy()
-            qvel = np.zeros(m.nv)
-            if s > 0:
-                qpos[ix.jnt_qadr] += rng.uniform(-s, s, size=ix.jnt_qadr.size)
-                qvel[ix.jnt_dofadr] += s * rng.standard_normal(ix.jnt_dofadr.size)
-            sc.reset_row(self, r, qpos, qvel, (options[i] if options else None) or {})
-            self.task_values[r] = sc.obs_values(r)
-            d.qpos[:] = qpos
-            d.qvel[:] = qvel
-            mujoco.mj_forward(m, d)
-            d.ctrl[:] = ix.home_ctrl
-        self.delay.reset(idx, ix.home_ctrl[ix.act_ids])
+            self.rngs[row] = rng
+            data = self.datas[row]
+            mujoco.mj_resetData(model, data)
+            qpos = index.home_qpos.copy()
+            qvel = np.zeros(model.nv)
+            if noise > 0:
+                qpos[index.jnt_qadr] += rng.uniform(-noise, noise, size=index.jnt_qadr.size)
+                qvel[index.jnt_dofadr] += noise * rng.standard_normal(index.jnt_dofadr.size)
+            row_options = (options[i] if options else None) or {}
+            scenario.reset_row(state, self, row, qpos, qvel, row_options)
+            self.task_values[row] = scenario.obs_values(state, row)
+            data.qpos[:] = qpos
+            data.qvel[:] = qvel
+            mujoco.mj_forward(model, data)
+            data.ctrl[:] = index.home_ctrl
+        self.delay.reset(idx, index.home_ctrl[index.act_ids])
         self.physics.capture(idx)
         root = self.physics.root[idx]
         self.xy[idx] = root[:, :2]
         self.yaw[idx] = quat_yaw(root[:, 3:7])
         self.steps[idx] = 0
-        sd = self.physics.sensordata[idx]
-        self.ud_true[idx] = self.sensing.ud_true(sd)
-        self.v[idx] = self.sensing.read(
-            sd, [self.rngs[r] for r in idx.tolist()], self.task_values[idx]
+        sensordata = self.physics.sensordata[idx]
+        self.ud_true[idx] = ud_signal(sensordata[:, self.sensing.zaxis_z])
+        self.readings[idx] = self.sensing.read(
+            sensordata, [self.rngs[row] for row in idx.tolist()], self.task_values[idx]
         )
-        self.obs[idx] = self.sensing.observation(self.v[idx])
+        self.obs[idx] = self.sensing.observation(self.readings[idx])
         info: Info = {
             "x_position": root[:, 0].copy(),
             "y_position": root[:, 1].copy(),
@@ -268,7 +350,8 @@ class Rows:
             "yaw": self.yaw[idx].copy(),
             "ud": self.ud_true[idx].copy(),
             "diverged": np.zeros(len(idx), dtype=bool),
-            **sc.info(self, idx),
+            **{key: value[idx] for key, value in self._constants.items()},
+            **scenario.info(state, idx),
         }
         return self.obs[idx].copy(), info
 
@@ -279,16 +362,18 @@ class Rows:
         """One control step of rows ``idx``: (obs, reward, terminated, truncated, info)."""
         idx = np.asarray(idx, dtype=np.intp)
         sel = slice(None) if len(idx) == self.n else idx  # every row: views, not gathers
-        sc, ix, ph = self.scenario, self.index, self.physics
-        a = self.actuation.check(actions)
-        target = self.delay.push(idx, self.actuation.targets(a))
+        scenario, state, physics = self.scenario, self.state, self.physics
+        # 1-3. actuation, the task's script, physics
+        action = self.actuation.check(actions)
+        target = self.delay.push(idx, self.actuation.targets(action))
         x0, y0, yaw0 = self.xy[sel, 0].copy(), self.xy[sel, 1].copy(), self.yaw[sel].copy()
-        sc.pre_step(self, idx)
-        ph.step(idx, target)
+        scenario.pre_step(state, self, idx)
+        physics.step(idx, target)
         self.steps[sel] += 1
 
-        root = ph.root[idx]
-        diverged = ph.unstable[sel] | ~(ph.qvel2[sel] <= self._max_qvel2)
+        # 4. kinematics and sensing
+        root = physics.root[idx]
+        diverged = physics.unstable[sel] | ~(physics.qvel2[sel] <= self._max_qvel2)
         x, y, z = root[:, 0], root[:, 1], root[:, 2]
         yaw = quat_yaw(root[:, 3:7])
         dt = self.dt
@@ -296,18 +381,13 @@ class Rows:
         dyaw = (yaw - yaw0 + math.pi) % (2.0 * math.pi) - math.pi
         ym = yaw0 + 0.5 * dyaw
         c, s = np.cos(ym), np.sin(ym)
-        sd = ph.sensordata[sel]
-        ud = self.sensing.ud_true(sd)
-        v = self.sensing.read(sd, [self.rngs[r] for r in idx.tolist()], self.task_values[sel])
-        obs = self.sensing.observation(v)
-        ctrl_cost = sc.ctrl_cost_weight * np.einsum("ij,ij->i", a, a)
-        contact_cost = (
-            sc.contact_cost_weight * sd[:, self.sensing.touch].sum(axis=1) / ix.weight
-            if sc.contact_cost_weight
-            else np.zeros(len(idx))
-        )
-        fv = ph.force[sel] * ph.velocity[sel]
-        k: Info = {
+        sensordata = physics.sensordata[sel]
+        ud = ud_signal(sensordata[:, self.sensing.zaxis_z])
+        rngs = [self.rngs[row] for row in idx.tolist()]
+        readings = self.sensing.read(sensordata, rngs, self.task_values[sel])
+        obs = self.sensing.observation(readings)
+        fv = physics.force[sel] * physics.velocity[sel]
+        info: Info = {
             "x_position": x,
             "y_position": y,
             "z_position": z,
@@ -321,9 +401,7 @@ class Rows:
             "step_distance": np.hypot(dx, dy),
             "power": np.abs(fv).sum(axis=1),
             "positive_power": np.maximum(fv, 0.0).sum(axis=1),
-            "reward_ctrl": -ctrl_cost,
-            "reward_contact": -contact_cost,
-            "diverged": diverged,
+            "foot_contacts": self.sensing.foot_contacts(readings),
         }
         any_diverged = bool(diverged.any())
         if any_diverged:  # a diverged row keeps its last pose
@@ -334,17 +412,33 @@ class Rows:
             self.xy[sel] = root[:, :2]
             self.yaw[sel] = yaw
         self.ud_true[sel] = ud
-        self.v[sel] = v
-        reward, terminated = sc.reward(self, idx, k, a)
-        reward = reward - ctrl_cost - contact_cost
-        if sc.terminate_when_upside_down:
-            terminated = terminated | (ud > 0.75)
-        k.update(sc.info(self, idx))
-        if any_diverged:  # keep the last finite observation; reward 0; truncate
+        self.readings[sel] = readings
+
+        # 5-7. the task's measurements, the reward terms, termination, the task's info
+        info.update(scenario.measure(state, self, idx, info))
+        reward, terms = scenario.reward(state, self, idx, info, action)
+        info.update(terms)
+        ctrl_cost = scenario.ctrl_cost_weight * np.einsum("ij,ij->i", action, action)
+        contact_cost = (
+            scenario.contact_cost_weight
+            * sensordata[:, self.sensing.touch].sum(axis=1)
+            / self.index.weight
+            if scenario.contact_cost_weight
+            else np.zeros(len(idx))
+        )
+        info["reward_ctrl"] = -ctrl_cost
+        info["reward_contact"] = -contact_cost
+        reward = reward + info["reward_ctrl"] + info["reward_contact"]
+        terminated = scenario.terminated(state, self, idx, info)
+        info["diverged"] = diverged
+        info.update(scenario.info(state, idx))
+
+        # 8. divergence: keep the last finite observation; reward 0; truncate
+        if any_diverged:
             obs = np.where(diverged[:, None], self.obs[idx], obs)
             reward = np.where(diverged, 0.0, reward)
             terminated = terminated & ~diverged
             for key in ("x_position", "y_position"):
-                k[key] = np.where(diverged, np.nan, k[key])
+                info[key] = np.where(diverged, np.nan, info[key])
         self.obs[sel] = obs
-        return obs.copy(), reward, terminated, diverged.copy(), k
+        return obs.copy(), reward, terminated, diverged.copy(), info

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import mujoco
 import numpy as np
 
 from amos_gym.envs.base import AmosEnv
-from amos_gym.envs.core import Info, Rows, Scenario
+from amos_gym.envs.core import Info, Rows, Scenario, TaskState
 
 #: Half sizes (m) of the pursuer box: thin along the chase, wide and tall so the rear IR sees it.
 PURSUER_HALF = (0.05, 0.25, 0.15)
@@ -17,6 +18,18 @@ _PARK = (-100.0, 0.0, 10.0)
 
 _HIDDEN, _APPROACH, _RETREAT, _GONE = 0, 1, 2, 3
 PHASES = ("hidden", "approach", "retreat", "gone")
+
+
+@dataclass(eq=False)
+class EscapeState(TaskState):
+    """Per-row state of the escape task."""
+
+    pursuer: int  # mocap id of the pursuer body
+    t0: np.ndarray  # (R,) s, the pursuer's start time
+    phase: np.ndarray  # (R,) index into PHASES
+    gap: np.ndarray  # (R,) m behind the rear IR sensor (NaN while hidden or gone)
+    t: np.ndarray  # (R,) s since reset
+    last_ds: np.ndarray  # (R,) m, the robot's forward displacement over the last step
 
 
 class EscapeScenario(Scenario):
@@ -60,43 +73,45 @@ class EscapeScenario(Scenario):
             conaffinity=0,
         )
 
-    def bind(self, rows: Rows) -> None:
-        n = rows.n
-        self.pursuer = int(rows.model.body_mocapid[rows.model.body("pursuer").id])
-        self.t0 = np.zeros(n)
-        self.phase = np.zeros(n, dtype=np.int64)
-        self.gap = np.full(n, np.nan)
-        self.t = np.zeros(n)
-        self.last_ds = np.zeros(n)
+    def init_state(self, rows: Rows) -> EscapeState:
+        n, model = rows.n, rows.model
+        return EscapeState(
+            pursuer=int(model.body_mocapid[model.body("pursuer").id]),
+            t0=np.zeros(n),
+            phase=np.zeros(n, dtype=np.int64),
+            gap=np.full(n, np.nan),
+            t=np.zeros(n),
+            last_ds=np.zeros(n),
+        )
 
-    def reset_row(self, rows: Rows, r: int, qpos, qvel, options) -> None:
-        self.t0[r] = float(rows.rngs[r].uniform(*self.start_range))
-        self.phase[r] = _HIDDEN
-        self.gap[r] = math.nan
-        self.t[r] = 0.0
-        self.last_ds[r] = 0.0
-        d = rows.datas[r]
-        d.mocap_pos[self.pursuer] = _PARK
-        d.mocap_quat[self.pursuer] = (1.0, 0.0, 0.0, 0.0)
+    def reset_row(self, state: EscapeState, rows: Rows, row: int, qpos, qvel, options) -> None:
+        state.t0[row] = float(rows.rngs[row].uniform(*self.start_range))
+        state.phase[row] = _HIDDEN
+        state.gap[row] = math.nan
+        state.t[row] = 0.0
+        state.last_ds[row] = 0.0
+        data = rows.datas[row]
+        data.mocap_pos[state.pursuer] = _PARK
+        data.mocap_quat[state.pursuer] = (1.0, 0.0, 0.0, 0.0)
 
-    def _place(self, rows: Rows, r: int) -> None:
-        d = rows.datas[r]
-        if self.phase[r] in (_HIDDEN, _GONE):
-            d.mocap_pos[self.pursuer] = _PARK
+    def _place(self, state: EscapeState, rows: Rows, row: int) -> None:
+        data = rows.datas[row]
+        if state.phase[row] in (_HIDDEN, _GONE):
+            data.mocap_pos[state.pursuer] = _PARK
             return
-        yaw = float(rows.yaw[r])
+        yaw = float(rows.yaw[row])
         c, s = math.cos(yaw), math.sin(yaw)
-        rx, ry, _ = d.site_xpos[rows.index.rp_site].tolist()
-        back = float(self.gap[r]) + PURSUER_HALF[0]
-        d.mocap_pos[self.pursuer] = (rx - c * back, ry - s * back, PURSUER_HALF[2] + 1e-3)
-        d.mocap_quat[self.pursuer] = (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
+        rx, ry, _ = data.site_xpos[rows.index.rp_site].tolist()
+        back = float(state.gap[row]) + PURSUER_HALF[0]
+        data.mocap_pos[state.pursuer] = (rx - c * back, ry - s * back, PURSUER_HALF[2] + 1e-3)
+        data.mocap_quat[state.pursuer] = (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
 
-    def pre_step(self, rows: Rows, idx: np.ndarray) -> None:
+    def pre_step(self, state: EscapeState, rows: Rows, idx: np.ndarray) -> None:
         # The pursuer's pose for the coming step, from the state at its start.
         dt = rows.dt
-        for r in idx.tolist():
-            t, ds, phase, gap = float(self.t[r]), float(self.last_ds[r]), self.phase[r], self.gap[r]
-            t0 = float(self.t0[r])
+        for row in idx.tolist():
+            t, ds = float(state.t[row]), float(state.last_ds[row])
+            phase, gap, t0 = state.phase[row], state.gap[row], float(state.t0[row])
             if phase == _HIDDEN and t >= t0:
                 phase, gap = _APPROACH, self.start_gap
             elif phase == _APPROACH:
@@ -107,28 +122,29 @@ class EscapeScenario(Scenario):
                 gap = gap + ds + self.v_retreat * dt
                 if t >= t0 + self.t_approach + self.t_retreat:
                     phase, gap = _GONE, math.nan
-            self.phase[r], self.gap[r] = phase, gap
-            self._place(rows, r)
-            self.t[r] = t + dt
+            state.phase[row], state.gap[row] = phase, gap
+            self._place(state, rows, row)
+            state.t[row] = t + dt
 
-    def info(self, rows: Rows, idx: np.ndarray) -> Info:
-        gap = self.gap[idx]
+    def info(self, state: EscapeState, idx: np.ndarray) -> Info:
+        gap = state.gap[idx]
         return {
             "pursuer_gap": np.where(np.isnan(gap), -1.0, gap),
-            "pursuer_phase": np.array([PHASES[p] for p in self.phase[idx].tolist()]),
-            "pursuer_start_time": self.t0[idx].copy(),
+            "pursuer_phase": np.array([PHASES[p] for p in state.phase[idx].tolist()]),
+            "pursuer_start_time": state.t0[idx].copy(),
         }
 
-    def reward(self, rows: Rows, idx: np.ndarray, k: Info, a: np.ndarray):
-        self.last_ds[idx] = k["forward_velocity"] * rows.dt
-        phase = self.phase[idx]
+    def measure(self, state: EscapeState, rows: Rows, idx: np.ndarray, info: Info) -> Info:
+        state.last_ds[idx] = info["forward_velocity"] * rows.dt
+        return {}
+
+    def reward(self, state: EscapeState, rows: Rows, idx: np.ndarray, info: Info, action):
+        phase = state.phase[idx]
         visible = (phase == _APPROACH) | (phase == _RETREAT)
-        gap = np.where(visible, self.gap[idx], self.safe_gap)
+        gap = np.where(visible, state.gap[idx], self.safe_gap)
         r_dist = self.w_distance * np.minimum(gap, self.safe_gap) / self.safe_gap
-        r_fwd = self.w_forward * k["forward_velocity"]
-        k["reward_distance"] = r_dist
-        k["reward_forward"] = r_fwd
-        return r_dist + r_fwd, np.zeros(len(idx), dtype=bool)
+        r_fwd = self.w_forward * info["forward_velocity"]
+        return r_dist + r_fwd, {"reward_distance": r_dist, "reward_forward": r_fwd}
 
 
 class AmosEscapeEnv(AmosEnv):
@@ -194,3 +210,8 @@ class AmosEscapeEnv(AmosEnv):
     """
 
     scenario_class = EscapeScenario
+
+    @property
+    def pursuer_start_time(self) -> float:
+        """s, the pursuer's start time of the current episode (drawn at reset)."""
+        return float(self.rows.state.t0[0])

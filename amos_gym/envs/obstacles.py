@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import mujoco
@@ -19,8 +20,22 @@ from amos_gym.envs.arena import (
     pool_mocap_ids,
 )
 from amos_gym.envs.base import AmosEnv
-from amos_gym.envs.core import Info, Rows, Scenario
+from amos_gym.envs.core import Info, Rows, Scenario, TaskState
 from amos_gym.envs.stuck import STUCK_RADIUS, STUCK_WINDOW, StuckTracker
+
+
+@dataclass(eq=False)
+class ObstaclesState(TaskState):
+    """Per-row state of the obstacle task."""
+
+    mocap_ids: np.ndarray  # mocap ids of the pool bodies (arena.POOL order)
+    arenas: list[Arena | None]  # the row's arena
+    collisions: np.ndarray  # (R,) steps that ended in contact with an obstacle
+    events: np.ndarray  # (R,) contacts that started
+    in_collision: np.ndarray  # (R,) the last step ended in contact
+    path_length: np.ndarray  # (R,) m, sum of the per-step distances
+    stuck: StuckTracker
+    newly_stuck: np.ndarray  # (R,) s newly marked stuck by the last step
 
 
 class ObstaclesScenario(Scenario):
@@ -53,66 +68,69 @@ class ObstaclesScenario(Scenario):
     def obstacle_geoms(self, model: mujoco.MjModel) -> list[int]:
         return [model.geom(f"{name}_geom").id for name, _ in POOL]
 
-    def bind(self, rows: Rows) -> None:
+    def init_state(self, rows: Rows) -> ObstaclesState:
         n = rows.n
-        self.mocap_ids = pool_mocap_ids(rows.model)
-        self.arenas: list[Arena | None] = [None] * n
-        self.collisions = np.zeros(n, dtype=np.int64)
-        self.events = np.zeros(n, dtype=np.int64)
-        self.in_collision = np.zeros(n, dtype=bool)
-        self.path_length = np.zeros(n)
-        self.stuck = StuckTracker(n, rows.dt, self.stuck_window, self.stuck_radius)
+        return ObstaclesState(
+            mocap_ids=pool_mocap_ids(rows.model),
+            arenas=[None] * n,
+            collisions=np.zeros(n, dtype=np.int64),
+            events=np.zeros(n, dtype=np.int64),
+            in_collision=np.zeros(n, dtype=bool),
+            path_length=np.zeros(n),
+            stuck=StuckTracker(n, rows.dt, self.stuck_window, self.stuck_radius),
+            newly_stuck=np.zeros(n),
+        )
 
-    def reset_row(self, rows: Rows, r: int, qpos, qvel, options) -> None:
+    def reset_row(self, state: ObstaclesState, rows: Rows, row: int, qpos, qvel, options) -> None:
         seed = options.get("arena_seed", self.arena_seed)
         if seed is None:
-            seed = int(rows.rngs[r].integers(2**31 - 1))
+            seed = int(rows.rngs[row].integers(2**31 - 1))
         arena = make_arena(int(seed), size=self.arena_size)
-        self.arenas[r] = arena
-        d = rows.datas[r]
-        d.mocap_pos[self.mocap_ids] = arena.pos
-        d.mocap_quat[self.mocap_ids] = arena.quat
+        state.arenas[row] = arena
+        data = rows.datas[row]
+        data.mocap_pos[state.mocap_ids] = arena.pos
+        data.mocap_quat[state.mocap_ids] = arena.quat
         x, y, yaw = arena.start
         rows.index.set_yaw_xy(qpos, x, y, yaw)
-        self.collisions[r] = self.events[r] = 0
-        self.in_collision[r] = False
-        self.path_length[r] = 0.0
-        self.stuck.reset_rows(np.array([r]), np.array([[x, y]]))
+        state.collisions[row] = state.events[row] = 0
+        state.in_collision[row] = False
+        state.path_length[row] = 0.0
+        state.newly_stuck[row] = 0.0
+        state.stuck.reset_rows(np.array([row]), np.array([[x, y]]))
 
-    def info(self, rows: Rows, idx: np.ndarray) -> Info:
+    def info(self, state: ObstaclesState, idx: np.ndarray) -> Info:
+        arenas = (state.arenas[row] for row in idx.tolist())
         return {
-            "arena_seed": np.array(
-                [a.seed if a is not None else -1 for a in (self.arenas[r] for r in idx.tolist())]
-            ),
-            "collisions": self.collisions[idx].copy(),
-            "collision_events": self.events[idx].copy(),
-            "stuck_time": self.stuck.stuck_time[idx].copy(),
-            "path_length": self.path_length[idx].copy(),
+            "arena_seed": np.array([a.seed if a is not None else -1 for a in arenas]),
+            "collisions": state.collisions[idx].copy(),
+            "collision_events": state.events[idx].copy(),
+            "stuck_time": state.stuck.stuck_time[idx].copy(),
+            "path_length": state.path_length[idx].copy(),
         }
 
-    def reward(self, rows: Rows, idx: np.ndarray, k: Info, a: np.ndarray):
-        self.path_length[idx] += k["step_distance"]
+    def measure(self, state: ObstaclesState, rows: Rows, idx: np.ndarray, info: Info) -> Info:
+        state.path_length[idx] += info["step_distance"]
+        index, model = rows.index, rows.model
         hit = np.array(
-            [rows.index.obstacle_contacts(rows.model, rows.datas[r]) > 0 for r in idx.tolist()]
+            [index.obstacle_contacts(model, rows.datas[row]) > 0 for row in idx.tolist()]
         )
-        self.collisions[idx] += hit
-        self.events[idx] += hit & ~self.in_collision[idx]
-        self.in_collision[idx] = hit
-        xy = np.stack([k["x_position"], k["y_position"]], axis=1)
+        state.collisions[idx] += hit
+        state.events[idx] += hit & ~state.in_collision[idx]
+        state.in_collision[idx] = hit
         active = np.zeros(rows.n, dtype=bool)
         active[idx] = True
-        full = np.zeros((rows.n, 2))
-        full[idx] = xy
-        new = self.stuck.update(full, active)[idx]
-        r_prog = self.w_progress * k["forward_velocity"]
-        r_col = np.where(hit, -self.w_collision, 0.0)
-        r_stuck = -self.w_stuck * new / rows.dt
-        k["reward_progress"] = r_prog
-        k["reward_collision"] = r_col
-        k["reward_stuck"] = r_stuck
-        k["in_collision"] = hit
-        k["stuck"] = new > 0
-        return r_prog + r_col + r_stuck, np.zeros(len(idx), dtype=bool)
+        xy = np.zeros((rows.n, 2))
+        xy[idx] = np.stack([info["x_position"], info["y_position"]], axis=1)
+        newly = state.stuck.update(xy, active)[idx]
+        state.newly_stuck[idx] = newly
+        return {"in_collision": hit, "stuck": newly > 0}
+
+    def reward(self, state: ObstaclesState, rows: Rows, idx: np.ndarray, info: Info, action):
+        r_prog = self.w_progress * info["forward_velocity"]
+        r_col = np.where(state.in_collision[idx], -self.w_collision, 0.0)
+        r_stuck = -self.w_stuck * state.newly_stuck[idx] / rows.dt
+        terms = {"reward_progress": r_prog, "reward_collision": r_col, "reward_stuck": r_stuck}
+        return r_prog + r_col + r_stuck, terms
 
 
 class AmosObstaclesEnv(AmosEnv):
@@ -180,13 +198,13 @@ class AmosObstaclesEnv(AmosEnv):
     @property
     def arena(self) -> Arena | None:
         """The arena of the current episode."""
-        return self.scenario.arenas[0]
+        return self.rows.state.arenas[0]
 
     # ------------------------------------------------------- scripted scenes
     def clear_obstacles(self) -> np.ndarray:
         """Park every pool body (an empty arena); returns the observation of the new scene."""
         d = self.data
-        for i, mid in enumerate(self.scenario.mocap_ids):
+        for i, mid in enumerate(self.rows.state.mocap_ids):
             d.mocap_pos[mid] = (PARK_XY[0] + 2.0 * i, PARK_XY[1], PARK_Z)
             d.mocap_quat[mid] = (1.0, 0.0, 0.0, 0.0)
         self._placed: list[int] = []
@@ -217,7 +235,7 @@ class AmosObstaclesEnv(AmosEnv):
             c, s = math.cos(h), math.sin(h)
             x, y, yaw = x0 + c * x - s * y, y0 + s * x + c * y, h + yaw
         d = self.data
-        mid = self.scenario.mocap_ids[i]
+        mid = self.rows.state.mocap_ids[i]
         d.mocap_pos[mid] = (x, y, HALF_SIZES[kind][2] + 1e-3)
         d.mocap_quat[mid] = (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
         mujoco.mj_forward(self.model, d)

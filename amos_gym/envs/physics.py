@@ -73,31 +73,31 @@ class Physics:
 
     def capture(self, rows: np.ndarray) -> None:
         """Copy the current raw outputs of ``rows`` into the buffers (after a reset)."""
-        for r in rows.tolist():
-            self._capture(r, self.datas[r])
+        for row in rows.tolist():
+            self._capture(row, self.datas[row])
 
-    def _capture(self, r: int, d: mujoco.MjData) -> None:
-        self.sensordata[r] = d.sensordata
+    def _capture(self, row: int, d: mujoco.MjData) -> None:
+        self.sensordata[row] = d.sensordata
         a = self._qadr
-        self.root[r] = d.qpos[a : a + 7]
+        self.root[row] = d.qpos[a : a + 7]
         qv = d.qvel
-        self.qvel2[r] = qv @ qv
-        self.force[r] = d.actuator_force
-        self.velocity[r] = d.actuator_velocity
+        self.qvel2[row] = qv @ qv
+        self.force[row] = d.actuator_force
+        self.velocity[row] = d.actuator_velocity
         counts = d.warning.number
         bad = bool(counts[_WARN[0]] or counts[_WARN[1]] or counts[_WARN[2]])
         if bad:
             for i in _WARN:  # cleared once reported
                 d.warning[i].number = 0
-        self.unstable[r] = bad
+        self.unstable[row] = bad
 
     def _run(self, rows: list[int], ctrl: np.ndarray, start: int) -> None:
         m, n, act = self.model, self.frame_skip, self._act
-        for i, r in enumerate(rows, start):
-            d = self.datas[r]
+        for i, row in enumerate(rows, start):
+            d = self.datas[row]
             d.ctrl[act] = ctrl[i]
             mujoco.mj_step(m, d, nstep=n)
-            self._capture(r, d)
+            self._capture(row, d)
 
     def step(self, rows: np.ndarray, ctrl: np.ndarray) -> None:
         """Write ``ctrl`` (len(rows), n_act) into the rows' servos and step each ``frame_skip``

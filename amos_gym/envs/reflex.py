@@ -3,13 +3,25 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import mujoco
 import numpy as np
 
 from amos_gym.envs.base import AmosEnv
-from amos_gym.envs.core import Info, Rows, Scenario
+from amos_gym.envs.core import Info, Rows, Scenario, TaskState
+
+
+@dataclass(eq=False)
+class ReflexState(TaskState):
+    """Per-row state of the reflex task."""
+
+    geoms: np.ndarray  # the robot's collision geoms (for the clearance of a flip)
+    t: np.ndarray  # (R,) s since reset
+    flipped: np.ndarray  # (R,) the script holds the robot upside down
+    t_flip: np.ndarray  # (R,) s, when it turns the robot over
+    t_unflip: np.ndarray  # (R,) s, when it turns it back
 
 
 class ReflexScenario(Scenario):
@@ -40,80 +52,81 @@ class ReflexScenario(Scenario):
         self.clearance = float(flip_clearance)
         self.posture = self.robot.reflex_activation
 
-    def bind(self, rows: Rows) -> None:
-        n, m = rows.n, rows.model
-        self.geoms = np.flatnonzero(
-            (m.body_rootid[m.geom_bodyid] == rows.index.root_body)
-            & ((m.geom_contype != 0) | (m.geom_conaffinity != 0))
+    def init_state(self, rows: Rows) -> ReflexState:
+        n, model = rows.n, rows.model
+        return ReflexState(
+            geoms=np.flatnonzero(
+                (model.body_rootid[model.geom_bodyid] == rows.index.root_body)
+                & ((model.geom_contype != 0) | (model.geom_conaffinity != 0))
+            ),
+            t=np.zeros(n),
+            flipped=np.zeros(n, dtype=bool),
+            t_flip=np.zeros(n),
+            t_unflip=np.zeros(n),
         )
-        self.t = np.zeros(n)
-        self.flipped = np.zeros(n, dtype=bool)
-        self.t_flip = np.zeros(n)
-        self.t_unflip = np.zeros(n)
 
-    def reset_row(self, rows: Rows, r: int, qpos, qvel, options) -> None:
-        rng = rows.rngs[r]
-        self.t[r] = 0.0
-        self.flipped[r] = False
-        self.t_flip[r] = float(rng.uniform(*self.flip_range))
-        self.t_unflip[r] = self.t_flip[r] + float(rng.uniform(*self.hold_range))
+    def reset_row(self, state: ReflexState, rows: Rows, row: int, qpos, qvel, options) -> None:
+        rng = rows.rngs[row]
+        state.t[row] = 0.0
+        state.flipped[row] = False
+        state.t_flip[row] = float(rng.uniform(*self.flip_range))
+        state.t_unflip[row] = state.t_flip[row] + float(rng.uniform(*self.hold_range))
 
-    def _lowest_point(self, m: mujoco.MjModel, d: mujoco.MjData) -> float:
+    @staticmethod
+    def _lowest_point(geoms: np.ndarray, model: mujoco.MjModel, data: mujoco.MjData) -> float:
         """Lowest z of the robot's collision geoms (boxes, capsules, spheres exactly)."""
-        g = self.geoms
-        size = m.geom_size[g]
-        rz = np.abs(d.geom_xmat[g][:, 6:9])  # |R[2, :]|: z extent per local axis
-        typ = m.geom_type[g]
-        ext = m.geom_rbound[g].copy()
+        size = model.geom_size[geoms]
+        rz = np.abs(data.geom_xmat[geoms][:, 6:9])  # |R[2, :]|: z extent per local axis
+        typ = model.geom_type[geoms]
+        ext = model.geom_rbound[geoms].copy()
         box = typ == mujoco.mjtGeom.mjGEOM_BOX
         ext[box] = (rz[box] * size[box]).sum(axis=1)
         cap = typ == mujoco.mjtGeom.mjGEOM_CAPSULE
         ext[cap] = size[cap, 0] + rz[cap, 2] * size[cap, 1]
         sph = typ == mujoco.mjtGeom.mjGEOM_SPHERE
         ext[sph] = size[sph, 0]
-        return float((d.geom_xpos[g, 2] - ext).min())
+        return float((data.geom_xpos[geoms, 2] - ext).min())
 
-    def _flip(self, rows: Rows, r: int) -> None:
-        """Turn row r's robot over about its heading axis (see the env docstring)."""
-        m, d, a = rows.model, rows.datas[r], rows.index.qadr
-        yaw = float(rows.yaw[r])
+    def _flip(self, state: ReflexState, rows: Rows, row: int) -> None:
+        """Turn the row's robot over about its heading axis (see the env docstring)."""
+        model, data, a = rows.model, rows.datas[row], rows.index.qadr
+        yaw = float(rows.yaw[row])
         turn = np.array([0.0, math.cos(yaw), math.sin(yaw), 0.0])  # 180 deg about heading
         quat = np.zeros(4)
-        mujoco.mju_mulQuat(quat, turn, d.qpos[a + 3 : a + 7].copy())
-        d.qpos[a + 3 : a + 7] = quat
-        d.qvel[:] = 0.0
-        mujoco.mj_kinematics(m, d)
-        d.qpos[a + 2] += self.clearance - self._lowest_point(m, d)
-        mujoco.mj_forward(m, d)
+        mujoco.mju_mulQuat(quat, turn, data.qpos[a + 3 : a + 7].copy())
+        data.qpos[a + 3 : a + 7] = quat
+        data.qvel[:] = 0.0
+        mujoco.mj_kinematics(model, data)
+        data.qpos[a + 2] += self.clearance - self._lowest_point(state.geoms, model, data)
+        mujoco.mj_forward(model, data)
 
-    def pre_step(self, rows: Rows, idx: np.ndarray) -> None:
-        for r in idx.tolist():
-            t = float(self.t[r])
-            if not self.flipped[r] and self.t_flip[r] <= t < self.t_unflip[r]:
-                self._flip(rows, r)
-                self.flipped[r] = True
-            elif self.flipped[r] and t >= self.t_unflip[r]:
-                self._flip(rows, r)
-                self.flipped[r] = False
-            self.t[r] = t + rows.dt
+    def pre_step(self, state: ReflexState, rows: Rows, idx: np.ndarray) -> None:
+        for row in idx.tolist():
+            t = float(state.t[row])
+            if not state.flipped[row] and state.t_flip[row] <= t < state.t_unflip[row]:
+                self._flip(state, rows, row)
+                state.flipped[row] = True
+            elif state.flipped[row] and t >= state.t_unflip[row]:
+                self._flip(state, rows, row)
+                state.flipped[row] = False
+            state.t[row] = t + rows.dt
 
-    def info(self, rows: Rows, idx: np.ndarray) -> Info:
+    def info(self, state: ReflexState, idx: np.ndarray) -> Info:
         return {
-            "flipped": self.flipped[idx].copy(),
-            "flip_time": self.t_flip[idx].copy(),
-            "unflip_time": self.t_unflip[idx].copy(),
+            "flipped": state.flipped[idx].copy(),
+            "flip_time": state.t_flip[idx].copy(),
+            "unflip_time": state.t_unflip[idx].copy(),
         }
 
-    def reward(self, rows: Rows, idx: np.ndarray, k: Info, a: np.ndarray):
-        ud = k["ud"]
-        e = rows.sensing.joint_norm(rows.v[idx]) - self.posture
-        err = np.einsum("ij,ij->i", e, e) / e.shape[1]
-        r_post = self.w_posture * ud * (1.0 - err / 4.0)
-        r_fwd = self.w_forward * (1.0 - ud) * k["forward_velocity"]
-        k["reward_posture"] = r_post
-        k["reward_forward"] = r_fwd
-        k["posture_error"] = err
-        return r_post + r_fwd, np.zeros(len(idx), dtype=bool)
+    def measure(self, state: ReflexState, rows: Rows, idx: np.ndarray, info: Info) -> Info:
+        e = rows.sensing.joint_norm(rows.readings[idx]) - self.posture
+        return {"posture_error": np.einsum("ij,ij->i", e, e) / e.shape[1]}
+
+    def reward(self, state: ReflexState, rows: Rows, idx: np.ndarray, info: Info, action):
+        ud = info["ud"]
+        r_post = self.w_posture * ud * (1.0 - info["posture_error"] / 4.0)
+        r_fwd = self.w_forward * (1.0 - ud) * info["forward_velocity"]
+        return r_post + r_fwd, {"reward_posture": r_post, "reward_forward": r_fwd}
 
 
 class AmosReflexEnv(AmosEnv):

@@ -25,6 +25,8 @@ from amos_gym.robots import RobotSpec, asset_path
 
 #: Name of the tracking camera that the scene adds when the model has none.
 TRACK_CAMERA = "track"
+#: The tail's actuators (WD06), driven after the legs with ``drive_tail``.
+TAIL = ("tail_yaw", "tail_pitch")
 
 _GEOM_OTHER, _GEOM_FOOT, _GEOM_BODY, _GEOM_OBSTACLE = 0, 1, 2, 3
 
@@ -66,15 +68,15 @@ def add_env_sensors(spec: mujoco.MjSpec, root: Any) -> None:
     - on every robot body with box collision geoms (trunk, WD06's front part), a box site
       around them with a ``touch`` sensor ``env_touch_<body>``: the contact cost's force.
     """
-    S = mujoco.mjtSensor
+    sensor = mujoco.mjtSensor
     site = root.add_site(name="env_frame", pos=[0, 0, 0], size=[0.005, 0.005, 0.005], group=5)
     obj = mujoco.mjtObj.mjOBJ_SITE
     for kind, name in (
-        (S.mjSENS_FRAMEXAXIS, "env_xaxis"),
-        (S.mjSENS_FRAMEYAXIS, "env_yaxis"),
-        (S.mjSENS_FRAMEZAXIS, "env_zaxis"),
-        (S.mjSENS_VELOCIMETER, "env_vel"),
-        (S.mjSENS_GYRO, "env_gyro"),
+        (sensor.mjSENS_FRAMEXAXIS, "env_xaxis"),
+        (sensor.mjSENS_FRAMEYAXIS, "env_yaxis"),
+        (sensor.mjSENS_FRAMEZAXIS, "env_zaxis"),
+        (sensor.mjSENS_VELOCIMETER, "env_vel"),
+        (sensor.mjSENS_GYRO, "env_gyro"),
     ):
         spec.add_sensor(name=name, type=kind, objtype=obj, objname=site.name)
     pad = 0.004
@@ -105,7 +107,10 @@ def add_env_sensors(spec: mujoco.MjSpec, root: Any) -> None:
             rgba=[0, 0, 0, 0],
         )
         spec.add_sensor(
-            name=f"env_touch_{body.name}", type=S.mjSENS_TOUCH, objtype=obj, objname=tsite.name
+            name=f"env_touch_{body.name}",
+            type=sensor.mjSENS_TOUCH,
+            objtype=obj,
+            objname=tsite.name,
         )
 
 
@@ -242,20 +247,20 @@ class SceneIndex:
         free = [j for j in range(m.njnt) if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE]
         root_jnt = free[0]
         root_body = int(m.jnt_bodyid[root_jnt])
-        act = [m.actuator(name).id for name in robot.joint_names]
+        act = robot.actuator_ids(m)
         if drive_tail:
-            act += [m.actuator(name).id for name in ("tail_yaw", "tail_pitch")]
+            act = np.r_[act, [m.actuator(name).id for name in TAIL]].astype(np.intp)
         # Geom classes: feet (bodies of the touch sites), the rest of the robot, obstacles.
         feet = {int(m.site_bodyid[m.sensor(f"contact_{leg.name}").objid[0]]) for leg in robot.legs}
         robot_geom = m.body_rootid[m.geom_bodyid] == root_body
-        cls_ = np.full(m.ngeom, _GEOM_OTHER, dtype=np.int8)
-        cls_[robot_geom] = _GEOM_BODY
+        geom_class = np.full(m.ngeom, _GEOM_OTHER, dtype=np.int8)
+        geom_class[robot_geom] = _GEOM_BODY
         for g in np.flatnonzero(robot_geom):
             if int(m.geom_bodyid[g]) in feet:
-                cls_[g] = _GEOM_FOOT
-        cls_[list(obstacle_geoms)] = _GEOM_OBSTACLE
-        rob = (cls_ == _GEOM_FOOT) | (cls_ == _GEOM_BODY)
-        obst = cls_ == _GEOM_OBSTACLE
+                geom_class[g] = _GEOM_FOOT
+        geom_class[list(obstacle_geoms)] = _GEOM_OBSTACLE
+        rob = (geom_class == _GEOM_FOOT) | (geom_class == _GEOM_BODY)
+        obst = geom_class == _GEOM_OBSTACLE
         pair = (rob[:, None] & obst[None, :]) | (obst[:, None] & rob[None, :])
         ob = np.flatnonzero(obst)
         tail = ob.size > 0 and bool(np.all(obst[ob.min() :]))
@@ -275,9 +280,9 @@ class SceneIndex:
             root_body=root_body,
             qadr=int(m.jnt_qposadr[root_jnt]),
             vadr=int(m.jnt_dofadr[root_jnt]),
-            jnt_qadr=np.array([m.joint(j).qposadr[0] for j in robot.joint_names], np.intp),
-            jnt_dofadr=np.array([m.joint(j).dofadr[0] for j in robot.joint_names], np.intp),
-            act_ids=np.array(act, dtype=np.intp),
+            jnt_qadr=robot.joint_qpos_adr(m),
+            jnt_dofadr=robot.joint_dof_adr(m),
+            act_ids=act,
             home_qpos=home_qpos,
             home_ctrl=home_ctrl,
             mass=float(m.body_subtreemass[root_body]),

@@ -10,7 +10,8 @@ group               size        content
                                 clipped to [0, 1]
 ``ir``              7           IR FR, FL, R1, L1, R2, L2, RP: ``robot.ir_reading`` of the ray
                                 distance (0 = nothing in range), in [0, 1]
-``ud``              1           UD = (1 - z_world . z_trunk) / 2, 0 upright, 1 upside down
+``ud``              1           ``robot.ud_signal``: UD = (1 - z_world . z_trunk) / 2, 0 upright,
+                                1 upside down
 ``orientation``     3           gravity direction in the trunk frame (unit vector)
 ``velocities``      6           trunk linear (m/s, clipped to +-2) and angular (rad/s, clipped
                                 to +-10) velocity, trunk frame
@@ -34,6 +35,7 @@ import mujoco
 import numpy as np
 
 from amos_gym.envs.scene import SceneIndex
+from amos_gym.robots import ud_signal
 
 #: Bounds of the ``velocities`` group: |trunk linear velocity| (m/s) and |angular velocity|
 #: (rad/s). Random and bang-bang actions on both robots reach about 0.9 m/s and 5.2 rad/s
@@ -61,33 +63,39 @@ class Sensing:
         task_groups: Mapping[str, tuple[int, float, float]],
         sensor_noise: float,
     ) -> None:
-        m, r = model, index.robot
-        self.robot = r
+        m, robot = model, index.robot
+        self.robot = robot
         self.sigma = float(sensor_noise)
 
         def adr(name: str) -> int:
             return int(m.sensor_adr[m.sensor(name).id])
 
-        mid = 0.5 * (np.asarray(r.act_high) + np.asarray(r.act_low))
-        half = 0.5 * (np.asarray(r.act_high) - np.asarray(r.act_low))
+        half = robot.act_half
         inv_half = 1.0 / np.where(half == 0, 1.0, half)
         inv_weight = 1.0 / max(index.weight, 1e-9)
         zx, zy, zz = adr("env_xaxis"), adr("env_yaxis"), adr("env_zaxis")
         vel, gyro = adr("env_vel"), adr("env_gyro")
         lin, ang = LINEAR_VELOCITY_BOUND, ANGULAR_VELOCITY_BOUND
-        # name -> (sensordata indices, scale, offset, low, high); the IR entries are replaced by
-        # the reading model, the task groups by their per-row values.
+        self.zaxis_z = adr("trunk_zaxis") + 2
+        # name -> (sensordata indices, scale, offset, low, high); the IR and UD entries are
+        # replaced by the robot's reading models, the task groups by their per-row values.
         groups: dict[str, tuple[list[int], object, object, float, float]] = {
             "joint_angles": (
-                [adr(f"q_{j}") for j in r.joint_names],
+                [adr(f"q_{j}") for j in robot.joint_names],
                 inv_half,
-                -mid * inv_half,
+                -robot.act_mid * inv_half,
                 -1,
                 1,
             ),
-            "foot_contacts": ([adr(f"contact_{x.name}") for x in r.legs], inv_weight, 0.0, 0, 1),
-            "ir": ([adr(f"IR_{x}") for x in r.ir_names], 1.0, 0.0, 0.0, 1.0),
-            "ud": ([adr("trunk_zaxis") + 2], -0.5, 0.5, 0.0, 1.0),
+            "foot_contacts": (
+                [adr(f"contact_{leg.name}") for leg in robot.legs],
+                inv_weight,
+                0.0,
+                0,
+                1,
+            ),
+            "ir": ([adr(f"IR_{x}") for x in robot.ir_names], 1.0, 0.0, 0.0, 1.0),
+            "ud": ([self.zaxis_z], 1.0, 0.0, 0.0, 1.0),
             "orientation": ([zx + 2, zy + 2, zz + 2], -1.0, 0.0, -1.0, 1.0),
             "velocities": ([vel, vel + 1, vel + 2, gyro, gyro + 1, gyro + 2], 1.0, 0.0, -1, 1),
         }
@@ -95,12 +103,12 @@ class Sensing:
             groups[name] = ([0] * size, 0.0, 0.0, lo, hi)
         idx, scale, offset, low, high = [], [], [], [], []
         self.slices: dict[str, slice] = {}
-        for name, (ix, sc, of, lo, hi) in groups.items():
-            k = len(ix)
+        for name, (adrs, factor, shift, lo, hi) in groups.items():
+            k = len(adrs)
             self.slices[name] = slice(len(idx), len(idx) + k)
-            idx += ix
-            scale.append(np.broadcast_to(np.asarray(sc, dtype=np.float64), (k,)))
-            offset.append(np.broadcast_to(np.asarray(of, dtype=np.float64), (k,)))
+            idx += adrs
+            scale.append(np.broadcast_to(np.asarray(factor, dtype=np.float64), (k,)))
+            offset.append(np.broadcast_to(np.asarray(shift, dtype=np.float64), (k,)))
             if name == "velocities":  # per element: linear, then angular
                 low.append(np.r_[np.full(3, -lin), np.full(3, -ang)])
                 high.append(np.r_[np.full(3, lin), np.full(3, ang)])
@@ -118,7 +126,6 @@ class Sensing:
         self._ud = self.slices["ud"].start
         self._noisy = np.r_[np.arange(self._ir.start, self._ir.stop), self._ud]
         self._task = [self.slices[name] for name in task_groups]
-        self.zaxis_z = adr("trunk_zaxis") + 2
         self.touch = np.array(
             [
                 adr(m.sensor(i).name)
@@ -151,6 +158,7 @@ class Sensing:
         v *= self._scale
         v += self._offset
         v[:, self._ir] = self.robot.ir_reading(sd[:, self._ir_raw])
+        v[:, self._ud] = ud_signal(sd[:, self.zaxis_z])
         np.clip(v, self.low, self.high, out=v)  # the clean readings
         if self.sigma > 0.0:
             k = self._noisy.size
@@ -168,13 +176,14 @@ class Sensing:
         """The included groups of ``v`` (R, n) -> (R, obs_dim)."""
         return v if self._sel is None else v[:, self._sel]
 
-    def ud_true(self, sd: np.ndarray) -> np.ndarray:
-        """Noise-free UD of sensordata rows, (R,)."""
-        return 0.5 * (1.0 - np.clip(sd[:, self.zaxis_z], -1.0, 1.0))
-
     def ir(self, v: np.ndarray) -> np.ndarray:
         """The IR group of ``v``, (R, 7)."""
         return v[:, self._ir]
 
     def joint_norm(self, v: np.ndarray) -> np.ndarray:
+        """The joint-angle group of ``v``: angles normalised by the action mapping, (R, n)."""
         return v[:, self.slices["joint_angles"]]
+
+    def foot_contacts(self, v: np.ndarray) -> np.ndarray:
+        """The foot-contact group of ``v`` (noise-free), (R, n_legs)."""
+        return v[:, self.slices["foot_contacts"]]

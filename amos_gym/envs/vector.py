@@ -12,6 +12,8 @@ sensing batched), in one process. It follows Gymnasium's conventions and gives t
   row's generator), ``options={"reset_mask": mask}`` resets only some rows;
 - info: a dict of arrays of length ``num_envs`` with a boolean mask ``_key`` per key;
 - ``max_episode_steps`` truncates (``make_vec`` passes the registered limit);
+- an argument that is neither the vector env's nor the task's raises
+  :class:`~.arguments.UnknownArgumentError` naming it and listing the valid ones;
 - ``render()``: a tuple of one ``rgb_array`` frame per row.
 """
 
@@ -26,6 +28,7 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from amos_gym.envs.arguments import check_task_kwargs
 from amos_gym.envs.base import AmosEnv
 from amos_gym.envs.core import Info, Rows
 from amos_gym.envs.escape import AmosEscapeEnv
@@ -34,6 +37,17 @@ from amos_gym.envs.physics import default_threads
 from amos_gym.envs.reflex import AmosReflexEnv
 from amos_gym.envs.scene import TRACK_CAMERA
 from amos_gym.envs.walk import AmosWalkEnv
+
+#: The vector env's own keyword arguments (the rest are the task's options).
+_OWN = (
+    "num_envs",
+    "max_episode_steps",
+    "autoreset_mode",
+    "threads",
+    "render_mode",
+    "width",
+    "height",
+)
 
 
 def _column(v: np.ndarray) -> np.ndarray:
@@ -85,6 +99,7 @@ class AmosVectorEnv(VectorEnv):
             raise ValueError("autoreset_mode DISABLED is not supported; use NEXT_STEP or SAME_STEP")
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        check_task_kwargs(self.env_class.scenario_class, kwargs, type(self).__name__, _OWN)
         self.num_envs = int(num_envs)
         self.scenario = self.env_class.scenario_class(**kwargs)
         self.rows = Rows(
@@ -126,11 +141,11 @@ class AmosVectorEnv(VectorEnv):
     # ---------------------------------------------------------------------------- reset
     def _rngs(self, idx: np.ndarray, seeds: list[int | None]) -> list[np.random.Generator]:
         out = []
-        for r, sd in zip(idx.tolist(), seeds, strict=True):
-            if sd is not None or not self._seeded[r]:
-                self.rows.rngs[r] = seeding.np_random(sd)[0]
-                self._seeded[r] = True
-            out.append(self.rows.rngs[r])
+        for row, seed in zip(idx.tolist(), seeds, strict=True):
+            if seed is not None or not self._seeded[row]:
+                self.rows.rngs[row] = seeding.np_random(seed)[0]
+                self._seeded[row] = True
+            out.append(self.rows.rngs[row])
         return out
 
     def reset(
@@ -178,15 +193,15 @@ class AmosVectorEnv(VectorEnv):
         rst = np.flatnonzero(self._done)
         live = np.flatnonzero(~self._done)
         if len(rst):  # NEXT_STEP: these rows reset instead of stepping
-            obs, info = self.rows.reset(rst, [self.rows.rngs[r] for r in rst.tolist()])
+            obs, info = self.rows.reset(rst, [self.rows.rngs[row] for row in rst.tolist()])
             self._obs[rst] = obs
             self._done[rst] = False
             _add(infos, info, rst, n)
         if len(live):
-            obs, r, te, tr, info = self.rows.step(live, a[live])
+            obs, step_reward, te, tr, info = self.rows.step(live, a[live])
             if self.max_episode_steps is not None:
                 tr = tr | (self.rows.steps[live] >= self.max_episode_steps)
-            self._obs[live], reward[live], term[live], trunc[live] = obs, r, te, tr
+            self._obs[live], reward[live], term[live], trunc[live] = obs, step_reward, te, tr
             ended = live[te | tr]
             if self.autoreset_mode == AutoresetMode.SAME_STEP and len(ended):
                 final_obs = np.full(n, None)
@@ -195,7 +210,9 @@ class AmosVectorEnv(VectorEnv):
                 final = _add({}, {k: np.asarray(v)[sel] for k, v in info.items()}, ended, n)
                 infos["final_obs"], infos["_final_obs"] = final_obs, np.isin(self._all, ended)
                 infos["final_info"], infos["_final_info"] = final, np.isin(self._all, ended)
-                obs2, info2 = self.rows.reset(ended, [self.rows.rngs[r] for r in ended.tolist()])
+                obs2, info2 = self.rows.reset(
+                    ended, [self.rows.rngs[row] for row in ended.tolist()]
+                )
                 self._obs[ended] = obs2
                 keep = ~sel
                 _add(infos, {k: np.asarray(v)[keep] for k, v in info.items()}, live[keep], n)

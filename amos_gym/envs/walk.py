@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from amos_gym.envs.base import AmosEnv
-from amos_gym.envs.core import Info, Rows, Scenario
+from amos_gym.envs.core import Info, Rows, Scenario, TaskState
 
 #: Nominal forward speed (m/s): the paper's normal walking speed of AMOS-WD06 is 6.5 cm/s.
 NOMINAL_SPEED = 0.06
@@ -60,6 +61,17 @@ def command_target(command: str | tuple[float, float, float]) -> tuple[float, fl
     return t  # type: ignore[return-value]
 
 
+@dataclass(eq=False)
+class WalkState(TaskState):
+    """Per-row state of the walking task."""
+
+    window: int  # control steps averaged for tracking
+    velocities: np.ndarray  # (R, window, 3) the last per-step (vx, vy, yaw rate)
+    filled: np.ndarray  # (R,) steps since reset (how many of them are filled)
+    command: np.ndarray  # (R, 3) the row's target (vx, vy, yaw_rate)
+    names: list[str]  # the row's pattern name ("custom" for an explicit triple)
+
+
 class WalkScenario(Scenario):
     """The walking task of :class:`AmosWalkEnv` (its docstring is the specification)."""
 
@@ -94,49 +106,51 @@ class WalkScenario(Scenario):
     def obs_groups(self) -> dict[str, tuple[int, float, float]]:
         return {"command": (3, -COMMAND_BOUND, COMMAND_BOUND)} if self.include_command else {}
 
-    def bind(self, rows: Rows) -> None:
-        # the last `window` per-step (vx, vy, yaw rate), and how many of them are filled
-        self.window = max(1, round(self.velocity_window / rows.dt))
-        self._vel = np.zeros((rows.n, self.window, 3))
-        self._filled = np.zeros(rows.n, dtype=np.int64)
-        self.commands = [self.command] * rows.n
-        self.names = [self.command_name] * rows.n
-        self._cmd = np.tile(np.asarray(self.command, dtype=float), (rows.n, 1))
+    def init_state(self, rows: Rows) -> WalkState:
+        window = max(1, round(self.velocity_window / rows.dt))
+        return WalkState(
+            window=window,
+            velocities=np.zeros((rows.n, window, 3)),
+            filled=np.zeros(rows.n, dtype=np.int64),
+            command=np.tile(np.asarray(self.command, dtype=float), (rows.n, 1)),
+            names=[self.command_name] * rows.n,
+        )
 
-    def reset_row(self, rows: Rows, r: int, qpos, qvel, options) -> None:
-        self._vel[r] = 0.0
-        self._filled[r] = 0
+    def reset_row(self, state: WalkState, rows: Rows, row: int, qpos, qvel, options) -> None:
+        state.velocities[row] = 0.0
+        state.filled[row] = 0
         if self.random:
-            name = RANDOM_COMMANDS[int(rows.rngs[r].integers(len(RANDOM_COMMANDS)))]
-            self.names[r], self.commands[r] = name, COMMANDS[name]
-            self._cmd[r] = COMMANDS[name]
+            name = RANDOM_COMMANDS[int(rows.rngs[row].integers(len(RANDOM_COMMANDS)))]
+            state.names[row] = name
+            state.command[row] = COMMANDS[name]
 
-    def obs_values(self, r: int) -> np.ndarray:
-        return self._cmd[r].copy() if self.include_command else np.zeros(0)
+    def obs_values(self, state: WalkState, row: int) -> np.ndarray:
+        return state.command[row].copy() if self.include_command else np.zeros(0)
 
-    def info(self, rows: Rows, idx: np.ndarray) -> Info:
+    def info(self, state: WalkState, idx: np.ndarray) -> Info:
         return {
-            "command": self._cmd[idx].copy(),
-            "command_name": np.array([self.names[r] for r in idx.tolist()]),
+            "command": state.command[idx].copy(),
+            "command_name": np.array([state.names[row] for row in idx.tolist()]),
         }
 
-    def reward(self, rows: Rows, idx: np.ndarray, k: Info, a: np.ndarray):
-        cmd = self._cmd[idx]
-        slot = self._filled[idx] % self.window
-        self._vel[idx, slot] = np.stack(
-            [k["forward_velocity"], k["lateral_velocity"], k["yaw_rate"]], axis=1
+    def measure(self, state: WalkState, rows: Rows, idx: np.ndarray, info: Info) -> Info:
+        slot = state.filled[idx] % state.window
+        state.velocities[idx, slot] = np.stack(
+            [info["forward_velocity"], info["lateral_velocity"], info["yaw_rate"]], axis=1
         )
-        self._filled[idx] += 1
-        n = np.minimum(self._filled[idx], self.window)
-        v = self._vel[idx].sum(axis=1) / n[:, None]  # unfilled slots hold 0
+        state.filled[idx] += 1
+        return {}
+
+    def reward(self, state: WalkState, rows: Rows, idx: np.ndarray, info: Info, action):
+        cmd = state.command[idx]
+        n = np.minimum(state.filled[idx], state.window)
+        v = state.velocities[idx].sum(axis=1) / n[:, None]  # unfilled slots hold 0
         ex = v[:, 0] - cmd[:, 0]
         ey = v[:, 1] - cmd[:, 1]
         ew = v[:, 2] - cmd[:, 2]
         r_lin = self.w_lin * np.exp(-(ex * ex + ey * ey) * self.inv_sig_lin2)
         r_yaw = self.w_yaw * np.exp(-(ew * ew) * self.inv_sig_yaw2)
-        k["reward_linear"] = r_lin
-        k["reward_yaw"] = r_yaw
-        return r_lin + r_yaw, np.zeros(len(idx), dtype=bool)
+        return r_lin + r_yaw, {"reward_linear": r_lin, "reward_yaw": r_yaw}
 
 
 class AmosWalkEnv(AmosEnv):
@@ -201,9 +215,13 @@ class AmosWalkEnv(AmosEnv):
     +-``NOMINAL_SPEED`` = 0.06 m/s; turn_left / turn_right +-20 deg/s; marching and reflex stand
     still; LaR / LaL -+0.06 m/s sideways (y is left); the diagonals FDiR, BDiR, FDiL, BDiL
     0.05 m/s along both axes. ``info`` holds each term (``reward_linear``, ``reward_yaw``,
-    ``reward_ctrl``, ``reward_contact``), the velocities, ``power`` (sum |actuator force *
-    velocity|, W) and ``positive_power`` (sum max(force * velocity, 0), W). The cost of
-    transport is an episode figure: ``amos_gym.rollout.metrics.cost_of_transport``.
+    ``reward_ctrl`` = -ctrl_cost, ``reward_contact`` = -contact_cost; the reward is their sum in
+    this order), the velocities, ``power`` (sum |actuator force * velocity|, W),
+    ``positive_power`` (sum max(force * velocity, 0), W), the true ``ud`` and ``foot_contacts``
+    (the noise-free group, also when the observation leaves it out); the reset info adds the
+    episode's constants (``robot``, ``dt``, ``mass``, ``gravity``, ``action_names``,
+    ``leg_names``). The cost of transport is an episode figure:
+    ``amos_gym.rollout.metrics.cost_of_transport``.
 
     ## Starting State
     The model's ``home`` keyframe (else ``qpos0``): trunk at the origin facing +x, servos holding
@@ -253,7 +271,8 @@ class AmosWalkEnv(AmosEnv):
     ``foot_contacts`` normalisation) follows. The defaults keep the model bit for bit; a value
     that is not finite and > 0 raises ``ValueError`` naming the argument.
 
-    An unknown argument raises ``TypeError`` naming it.
+    An unknown argument raises ``UnknownArgumentError`` (a ``ValueError`` and a ``TypeError``)
+    naming it and listing the valid ones (``amos_gym.envs.arguments``).
 
     ## Rendering
     ``rgb_array``, ``depth_array`` and ``rgbd_tuple`` render offscreen through MuJoCo's renderer,
@@ -271,8 +290,9 @@ class AmosWalkEnv(AmosEnv):
     @property
     def command(self) -> tuple[float, float, float]:
         """The current target (vx, vy, yaw_rate)."""
-        return self.scenario.commands[0]
+        return tuple(self.rows.state.command[0].tolist())  # type: ignore[return-value]
 
     @property
     def command_name(self) -> str:
-        return self.scenario.names[0]
+        """The current pattern name (``"custom"`` for an explicit triple)."""
+        return self.rows.state.names[0]

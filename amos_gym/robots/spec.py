@@ -97,6 +97,18 @@ class RobotSpec:
     """Activation of the ``home`` keyframe: TC 0, CTr -1 (stance), FTi -1 (flexed)."""
     ir_model: str = "gp2d120"
     """``"gp2d120"`` (inverse-distance voltage, default) or ``"linear"`` (1 - d / range)."""
+    act_mid: np.ndarray = field(init=False, repr=False)
+    """Joint target (rad) at activation 0, ``(act_low + act_high) / 2``."""
+    act_half: np.ndarray = field(init=False, repr=False)
+    """Half the walking range (rad), ``(act_high - act_low) / 2``: target per unit activation."""
+
+    def __post_init__(self) -> None:
+        mid = 0.5 * (np.asarray(self.act_high) + np.asarray(self.act_low))
+        half = 0.5 * (np.asarray(self.act_high) - np.asarray(self.act_low))
+        mid.setflags(write=False)
+        half.setflags(write=False)
+        object.__setattr__(self, "act_mid", mid)
+        object.__setattr__(self, "act_half", half)
 
     # ------------------------------------------------------------------ sizes and names
     @property
@@ -108,17 +120,8 @@ class RobotSpec:
         return len(self.joint_names)
 
     @property
-    def actuator_names(self) -> tuple[str, ...]:
-        """Leg actuators, equal to the joint names; they are the first ``n_joints`` of the model."""
-        return self.joint_names
-
-    @property
     def contact_sensor_names(self) -> tuple[str, ...]:
         return tuple(f"contact_{leg.name}" for leg in self.legs)
-
-    @property
-    def ir_sensor_names(self) -> tuple[str, ...]:
-        return tuple(f"IR_{n}" for n in self.ir_names)
 
     @property
     def jointpos_sensor_names(self) -> tuple[str, ...]:
@@ -128,11 +131,6 @@ class RobotSpec:
     def groups(self) -> np.ndarray:
         """Tripod/tetrapod group ``s`` of each leg, shape (n_legs,)."""
         return np.array([leg.group for leg in self.legs], dtype=float)
-
-    @property
-    def mirrors(self) -> np.ndarray:
-        """``side`` factor of each leg (+1 left, -1 right), shape (n_legs,)."""
-        return np.array([leg.mirror for leg in self.legs], dtype=float)
 
     @property
     def reflex_activation(self) -> np.ndarray:
@@ -150,21 +148,21 @@ class RobotSpec:
     def activation_to_target(self, m) -> np.ndarray:
         """Motor activations (..., n_joints) in [-1, 1] -> joint targets in rad.
 
-        Linear between ``act_low`` (m = -1) and ``act_high`` (m = +1); values outside [-1, 1]
-        are clipped, so the target always stays inside the joint limits.
+        Linear between ``act_low`` (m = -1) and ``act_high`` (m = +1): ``clip(m, -1, 1) *
+        act_half + act_mid``; values outside [-1, 1] are clipped, so the target always stays
+        inside the joint limits. The envs' actuation is this function.
         """
-        m = np.clip(np.asarray(m, dtype=float), -1.0, 1.0)
-        if m.shape[-1] != self.n_joints:
+        m = np.asarray(m, dtype=float)
+        if m.shape[-1:] != (self.n_joints,):
             raise ValueError(
                 f"{self.title}: expected {self.n_joints} activations in the last axis, "
                 f"got shape {m.shape}"
             )
-        return self.act_low + 0.5 * (m + 1.0) * (self.act_high - self.act_low)
+        return np.clip(m, -1.0, 1.0) * self.act_half + self.act_mid
 
     def target_to_activation(self, q) -> np.ndarray:
         """Inverse of :meth:`activation_to_target` (joint angles (..., n_joints) -> activation)."""
-        q = np.asarray(q, dtype=float)
-        return 2.0 * (q - self.act_low) / (self.act_high - self.act_low) - 1.0
+        return (np.asarray(q, dtype=float) - self.act_mid) / self.act_half
 
     def ir_reading(self, distance, model: str | None = None) -> np.ndarray:
         """Raw rangefinder distance (m; -1 = no hit) -> IR reading in [0, 1].
@@ -197,15 +195,15 @@ class RobotSpec:
     def joint_qpos_adr(self, model) -> np.ndarray:
         """qpos addresses of the leg joints in motor order (WD06's tree puts BJ and the tibia
         springs between them, so use this instead of a fixed slice)."""
-        return np.array([model.joint(j).qposadr[0] for j in self.joint_names], dtype=int)
+        return np.array([model.joint(j).qposadr[0] for j in self.joint_names], dtype=np.intp)
 
     def joint_dof_adr(self, model) -> np.ndarray:
         """qvel addresses of the leg joints in motor order."""
-        return np.array([model.joint(j).dofadr[0] for j in self.joint_names], dtype=int)
+        return np.array([model.joint(j).dofadr[0] for j in self.joint_names], dtype=np.intp)
 
     def actuator_ids(self, model) -> np.ndarray:
         """Actuator ids of the leg servos in motor order (0..n_joints-1 in the shipped models)."""
-        return np.array([model.actuator(j).id for j in self.joint_names], dtype=int)
+        return np.array([model.actuator(j).id for j in self.joint_names], dtype=np.intp)
 
     def joint_limits(self, model) -> np.ndarray:
         """(n_joints, 2) joint ranges in rad, read from the model."""

@@ -1,8 +1,9 @@
 """The one episode loop of the project: :func:`run_episode` -> :class:`~.trace.Trace`.
 
 Every experiment, figure, command and test that runs one episode in one env runs it here, so
-that they all measure the same way (:mod:`amos_gym.rollout.metrics`). Frames go straight to a
-video file when one is asked for, so long runs do not fill memory.
+that they all measure the same way (:mod:`amos_gym.rollout.metrics`); the trace is recorded by
+the one :class:`~.recorder.Recorder` from what ``reset`` and ``step`` return. Frames go straight
+to a video file when one is asked for, so long runs do not fill memory.
 """
 
 from __future__ import annotations
@@ -15,65 +16,10 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from amos_gym.rollout.trace import STEP_INFO, Trace
+from amos_gym.rollout.recorder import Recorder
+from amos_gym.rollout.trace import Trace
 
-
-class TraceRecorder:
-    """Collects the per-step values of one episode into a :class:`Trace`."""
-
-    def __init__(self, env: gym.Env, info: Mapping[str, Any], observations: bool) -> None:
-        u = env.unwrapped
-        self.u = u
-        self.structure = dict(u.observation_structure) if observations else {}
-        self.start = np.array([info["x_position"], info["y_position"], info["z_position"]])
-        self.start_yaw = float(info["yaw"])
-        self.position: list[tuple[float, float, float]] = []
-        self.yaw: list[float] = []
-        self.reward: list[float] = []
-        self.info: dict[str, list[float]] = {k: [] for k in STEP_INFO}
-        self.contacts: list[np.ndarray] = []
-        self.actions: list[np.ndarray] = []
-        self.obs: dict[str, list[np.ndarray]] = {k: [] for k in self.structure}
-        self.signals: dict[str, list[float]] = {}
-        self.labels: list[str] = []
-        self.terminated = self.truncated = self.diverged = False
-
-    def add(self, a: np.ndarray, obs: np.ndarray, reward: float, info: Mapping[str, Any]) -> None:
-        self.position.append((info["x_position"], info["y_position"], info["z_position"]))
-        self.yaw.append(info["yaw"])
-        self.reward.append(reward)
-        for k in STEP_INFO:
-            self.info[k].append(float(info.get(k, 0.0)))
-        self.contacts.append(self.u.reading("foot_contacts"))
-        self.actions.append(np.array(a, dtype=np.float64))
-        for k, sl in self.structure.items():
-            self.obs[k].append(obs[sl].copy())
-
-    def trace(self) -> Trace:
-        u = self.u
-        nl = len(u.leg_names)
-        return Trace(
-            robot=u.robot.name,
-            dt=float(u.dt),
-            mass=float(u.mass),
-            gravity=float(u.rows.index.gravity),
-            action_names=tuple(u.action_names),
-            leg_names=tuple(u.leg_names),
-            start_position=self.start,
-            start_yaw=self.start_yaw,
-            position=np.array(self.position, dtype=float).reshape(-1, 3),
-            yaw=np.array(self.yaw, dtype=float),
-            reward=np.array(self.reward, dtype=float),
-            info={k: np.array(v, dtype=float) for k, v in self.info.items()},
-            foot_contacts=np.array(self.contacts, dtype=float).reshape(-1, nl),
-            terminated=self.terminated,
-            truncated=self.truncated,
-            diverged=self.diverged,
-            actions=np.array(self.actions, dtype=float).reshape(-1, len(u.action_names)),
-            observations={k: np.array(v) for k, v in self.obs.items()},
-            signals={k: np.array(v) for k, v in self.signals.items()},
-            labels=self.labels,
-        )
+_ROW = np.zeros(1, dtype=np.intp)
 
 
 def run_episode(
@@ -100,7 +46,10 @@ def run_episode(
     """
     obs, info = env.reset(seed=seed, options=dict(options) if options else None)
     policy.reset()
-    rec = TraceRecorder(env, info, observations)
+    structure = env.unwrapped.observation_structure if observations else None
+    recorder = Recorder(info, structure=structure, actions=True, capacity=steps or 256)
+    signals: dict[str, list[float]] = {}
+    labels: list[str] = []
     todo = dict(schedule or [])
     writer = None
     if video is not None:
@@ -121,20 +70,21 @@ def run_episode(
             if k in todo:
                 policy.set_pattern(todo[k])
                 label = todo[k]
-            a, _ = policy.predict(obs, deterministic=True)
-            obs, reward, term, trunc, info = env.step(a)
-            rec.add(a, obs, float(reward), info)
-            rec.labels.append(label)
+            action, _ = policy.predict(obs, deterministic=True)
+            obs, reward, terminated, truncated, info = env.step(action)
+            ended = recorder.record(_ROW, obs, reward, terminated, truncated, info, action)
+            labels.append(label)
             if pre is not None:
                 for name, v in pre().items():
-                    rec.signals.setdefault(name, []).append(float(v[0]))
+                    signals.setdefault(name, []).append(float(v[0]))
             if writer is not None and k % video_every == 0:
                 writer.append_data(env.render())
-            if term or trunc:
-                rec.terminated, rec.truncated = bool(term), bool(trunc)
-                rec.diverged = bool(info.get("diverged", False))
+            if ended[0]:
                 break
     finally:
         if writer is not None:
             writer.close()
-    return rec.trace()
+    (trace,) = recorder.traces()
+    trace.signals = {name: np.array(v) for name, v in signals.items()}
+    trace.labels = labels
+    return trace

@@ -4,8 +4,10 @@
 :class:`~amos_gym.envs.core.Rows` (the envs' own step: same actuation, sensing, noise, scripts
 and rewards), driven by one batched controller (one network row per episode). The physics of
 every row's own ``MjData`` runs in one call per control step on a persistent thread pool. Rows
-whose episode ended are masked. Each row is recorded as a :class:`~.trace.Trace` and measured
-by :mod:`.metrics`, so a candidate's numbers equal those of :func:`~.episode.run_episode` on
+whose episode ended are masked. Each row is recorded as a :class:`~.trace.Trace` by the one
+:class:`~.recorder.Recorder` (from what ``Rows.reset`` and ``Rows.step`` return, as
+:func:`~.episode.run_episode` records an env's) and measured by :mod:`.metrics`, so a
+candidate's numbers equal those of :func:`~.episode.run_episode` on
 ``gym.make(task.env_id, **task.env_kwargs)`` with the matching policy and seed, and never
 depend on its batch neighbours or the thread count.
 """
@@ -20,16 +22,17 @@ from typing import Any, Protocol
 
 import gymnasium as gym
 import numpy as np
-from gymnasium.envs.registration import load_env_creator
 from gymnasium.utils import seeding
 
-from amos_gym.envs.core import Rows, Scenario, shared_model
+from amos_gym.envs.arguments import RENDER_ARGUMENTS, check_env_kwargs, scenario_class_of
+from amos_gym.envs.core import Rows, Scenario, control_dt
 from amos_gym.envs.physics import default_threads
 from amos_gym.neural import Network, ParameterSet
 from amos_gym.neural.best import Best, load_best
 from amos_gym.neural.patterns import PATTERNS
-from amos_gym.rollout import metrics as M
-from amos_gym.rollout.trace import STEP_INFO, Trace
+from amos_gym.rollout import metrics
+from amos_gym.rollout.recorder import Recorder
+from amos_gym.rollout.trace import Trace
 
 #: The controller name of the sensor-driven controller in a :class:`Task`.
 SENSOR = "sensor"
@@ -68,16 +71,20 @@ class Task:
                 f"unknown controller {self.controller!r}; use {SENSOR!r} or a Table 1 pattern: "
                 f"{', '.join(PATTERNS)}"
             )
-        for bad in ("render_mode", "width", "height", "camera"):
+        for bad in RENDER_ARGUMENTS:
             if bad in self.env_kwargs:
                 raise ValueError(f"Task.env_kwargs: {bad!r} is a rendering option")
-        M.spec_names(self.objective)
+        check_env_kwargs(self.env_id, self.env_kwargs, rendering=False)
+        metrics.spec_names(self.objective)
+
+    @property
+    def task_kwargs(self) -> dict[str, Any]:
+        """The options of the env's scenario: the registered kwargs, then ``env_kwargs``."""
+        return {**gym.spec(self.env_id).kwargs, **dict(self.env_kwargs)}
 
     def scenario(self) -> Scenario:
-        """The env's task part, built from the registered kwargs and ``env_kwargs``."""
-        spec = gym.spec(self.env_id)
-        env_cls = load_env_creator(spec.entry_point)
-        return env_cls.scenario_class(**{**spec.kwargs, **dict(self.env_kwargs)})
+        """The env's task part (options only: its per-row state belongs to a ``Rows``)."""
+        return scenario_class_of(self.env_id)(**self.task_kwargs)
 
     def make_env(self, **kwargs: Any) -> gym.Env:
         """The matching single env, truncated at the task's length."""
@@ -87,12 +94,8 @@ class Task:
 
     @property
     def steps(self) -> int:
-        """Control steps of one episode."""
-        sc = self.scenario()
-        return steps_of(
-            self.seconds,
-            shared_model(sc).opt.timestep * sc.frame_skip,
-        )
+        """Control steps of one episode (without building the scenario or compiling its scene)."""
+        return steps_of(self.seconds, control_dt(scenario_class_of(self.env_id), self.task_kwargs))
 
 
 def steps_of(seconds: float, dt: float) -> int:
@@ -236,14 +239,14 @@ def _evaluation(
 ) -> Evaluation:
     """Metrics (B, S) and the objective of B x S traces, candidate-major."""
     s = len(seeds)
-    names = list(M.METRICS)
+    names = list(metrics.METRICS)
     out = {k: np.zeros((b, s)) for k in names}
     for i, tr in enumerate(traces):
-        for k, v in M.compute(tr, names).items():
+        for k, v in metrics.compute(tr, names).items():
             out[k][i // s, i % s] = v
     fit = np.array(
         [
-            [M.objective({k: out[k][i, j] for k in names}, task.objective) for j in range(s)]
+            [metrics.objective({k: out[k][i, j] for k in names}, task.objective) for j in range(s)]
             for i in range(b)
         ]
     ).mean(axis=1)
@@ -264,69 +267,22 @@ def _run(
     seeds: Sequence[int],
     options: Sequence[Mapping[str, Any] | None] | None = None,
 ) -> list[Trace]:
-    """Every row from its reset to its end under ``policy``; one Trace per row."""
+    """Every row from its reset to its end under ``policy``; one Trace per row. The task's length
+    truncates as a ``TimeLimit`` of that many steps does."""
     n, steps = rows.n, steps_of(task.seconds, rows.dt)
-    all_rows = np.arange(n)
-    obs, info = rows.reset(all_rows, [seeding.np_random(sd)[0] for sd in seeds], options)
+    live = np.arange(n)
+    obs, info = rows.reset(live, [seeding.np_random(seed)[0] for seed in seeds], options)
     policy.reset()
-    start = np.stack([info["x_position"], info["y_position"], info["z_position"]], axis=1)
-    start_yaw = info["yaw"].copy()
-    nl = rows.robot.n_legs
-    pos = np.zeros((n, steps, 3))
-    yaw = np.zeros((n, steps))
-    rew = np.zeros((n, steps))
-    rec = {k: np.zeros((n, steps)) for k in STEP_INFO}
-    contacts = np.zeros((n, steps, nl))
-    length = np.zeros(n, dtype=np.int64)
-    terminated = np.zeros(n, dtype=bool)
-    truncated = np.zeros(n, dtype=bool)
-    diverged = np.zeros(n, dtype=bool)
-    fc = rows.sensing.slices["foot_contacts"]
-    live = all_rows
-    cur = obs
-    for k in range(steps):
-        act, _ = policy.predict(cur, deterministic=True)
-        o, r, term, trunc, inf = rows.step(live, act[live] if len(live) < n else act)
-        pos[live, k] = np.stack([inf["x_position"], inf["y_position"], inf["z_position"]], axis=1)
-        yaw[live, k] = inf["yaw"]
-        rew[live, k] = r
-        for key in STEP_INFO:
-            if key in inf:
-                rec[key][live, k] = inf[key]
-        contacts[live, k] = rows.v[live, fc]
-        length[live] = k + 1
-        cur[live] = o
-        ended = term | trunc
-        if ended.any():
-            gone = live[ended]
-            terminated[gone], truncated[gone] = term[ended], trunc[ended]
-            diverged[gone] = inf["diverged"][ended]
-            live = live[~ended]
-            if not len(live):
-                break
-    truncated[live] = True  # the task's time limit
-    u = rows
-    out = []
-    for i in range(n):
-        L = int(length[i])
-        out.append(
-            Trace(
-                robot=u.robot.name,
-                dt=u.dt,
-                mass=u.index.mass,
-                gravity=u.index.gravity,
-                action_names=u.actuation.names,
-                leg_names=tuple(leg.name for leg in u.robot.legs),
-                start_position=start[i],
-                start_yaw=float(start_yaw[i]),
-                position=pos[i, :L],
-                yaw=yaw[i, :L],
-                reward=rew[i, :L],
-                info={key: rec[key][i, :L] for key in STEP_INFO},
-                foot_contacts=contacts[i, :L],
-                terminated=bool(terminated[i]),
-                truncated=bool(truncated[i]),
-                diverged=bool(diverged[i]),
-            )
+    recorder = Recorder(info, capacity=steps)
+    for _ in range(steps):
+        action, _ = policy.predict(obs, deterministic=True)
+        step_obs, reward, terminated, truncated, info = rows.step(
+            live, action[live] if len(live) < n else action
         )
-    return out
+        truncated = truncated | (rows.steps[live] >= steps)
+        ended = recorder.record(live, step_obs, reward, terminated, truncated, info)
+        obs[live] = step_obs
+        live = live[~ended]
+        if not len(live):
+            break
+    return recorder.traces()
