@@ -123,7 +123,7 @@ def escape_run(
     )
     try:
         tr = run_episode(env, SensorDrivenPolicy.from_env(env, params=params), seed)
-        start = float(env.unwrapped.scenario.t0[0])  # drawn at reset from start_time_range
+        start = env.unwrapped.pursuer_start_time  # drawn at reset from start_time_range
     finally:
         env.close()
     return tr, {**pursuer(**kw), "start_time": start}
