@@ -31,6 +31,35 @@ def test_evolution_doc_paper_speed_row_is_measured() -> None:
     assert cell in (REPO / "docs" / "evolution.md").read_text()
 
 
+EVOLUTION_RUNS = REPO / "docs" / "evolution"  # the committed run folders (best.json, ...)
+
+
+def test_evolution_doc_speed_and_both_robot_rows_are_measured() -> None:
+    """Every row of sections 1 and 3, evolved ones included, from the committed run folders."""
+    from evolve.report import both_section, speed_section
+
+    text = (REPO / "docs" / "evolution.md").read_text()
+    lines = speed_section(EVOLUTION_RUNS) + both_section(EVOLUTION_RUNS)
+    lines = [ln for ln in lines if ln.startswith(("| wd0", "| paper", "| evolved"))]
+    assert len(lines) == 8 and "(no run" not in "".join(lines)
+    for line in lines:
+        assert line in text
+
+
+@pytest.mark.slow
+def test_evolution_doc_evolved_obstacle_rows_are_measured() -> None:
+    """The CMA-ES and ENS3 rows of the obstacle table and the ENS3 line, from the committed
+    run folders."""
+    from evolve.report import obstacles_section
+
+    text = (REPO / "docs" / "evolution.md").read_text()
+    lines = obstacles_section(EVOLUTION_RUNS)
+    evolved = [ln for ln in lines if ln.startswith(("| CMA-ES", "| ENS3", "The ENS3"))]
+    assert len(evolved) == 5
+    for line in lines:
+        assert line in text
+
+
 @pytest.mark.slow
 def test_evolution_doc_obstacle_rows_are_measured() -> None:
     """The hand-set rows of the obstacle table (the evolved ones need the runs' best.json)."""

@@ -480,6 +480,8 @@ def test_amos_evolve_subcommand_and_core_never_imports_evolve(tmp_path: Path) ->
 
     assert amos_main(["evolve", "--resume", str(tmp_path)]) == 2
     for path in (REPO / "amos_gym").rglob("*.py"):
+        if "bench" in path.relative_to(REPO / "amos_gym").parts:
+            continue  # the benchmark is a layer above evolve (tests/test_layers.py)
         tree = ast.parse(path.read_text())
         for node in ast.walk(tree):
             names = []
