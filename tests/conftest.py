@@ -8,7 +8,7 @@ import pytest
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-REPO = Path(__file__).resolve().parents[1]
+from tests import REPO
 
 
 @pytest.fixture

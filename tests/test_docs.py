@@ -4,11 +4,9 @@ parameter table: tests/test_cli.py). ``-m slow`` checks more rows."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
-REPO = Path(__file__).resolve().parents[1]
+from tests import REPO
 
 
 def test_reactive_results_reflex_row_is_measured() -> None:

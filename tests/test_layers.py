@@ -11,7 +11,8 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[1]
+from tests import REPO
+
 PACKAGES = ("amos_gym", "evolve")
 #: The core: what every experiment, evolution and benchmark stands on.
 CORE = ("amos_gym.neural", "amos_gym.robots", "amos_gym.envs", "amos_gym.control",

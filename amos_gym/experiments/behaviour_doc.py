@@ -88,8 +88,8 @@ def document(
         f"the `home` keyframe, env seed {seed}, no sensor noise, with **one parameter set for "
         "both robots**: the defaults of `docs/parameters.md` (the paper's CPG, PSN and VRN; the "
         "lineage's motor layer, unchanged). `amos table --robot wd06` prints one robot's "
-        "table. `tests/test_behaviour.py` checks every row and that this file holds the "
-        "measured tables, and checks the criteria again over three seeds with sensor and reset "
+        "table. `tests/experiments/test_behaviour.py` checks every row and that this file holds "
+        "the measured tables, and checks the criteria again over three seeds with sensor and reset "
         "noise in the slow set.",
         "",
         "vx is the forward and vy the leftward velocity in the heading frame; the yaw rate is "

@@ -178,7 +178,7 @@ def markdown(tables: dict[float, dict[tuple[float, float], Cell]], command: str 
         "`reactive_scenes.scene_summary(trace, 'head_on', ...)`. "
         "Every pose is met at the same gait phase (the same reset seed and placing step), so "
         "the C poses are those whose wall lands on a leg at that phase. "
-        "Test: `tests/test_fig25_sweep.py`.",
+        "Test: `tests/experiments/test_fig25_sweep.py`.",
         "",
         "Legend:",
         "",

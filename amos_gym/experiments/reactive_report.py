@@ -379,7 +379,8 @@ def markdown(rep: Report, command: str = COMMAND) -> str:
         "(`git describe --always --dirty`). Every number below is measured in simulation "
         "(`amos_gym/experiments/reactive*.py`, each episode through `amos_gym.rollout`) with "
         "the paper's parameters (`docs/parameters.md`) unless a row names another variant. "
-        "Tests: `tests/test_reactive.py` (fast) and `pytest -m slow tests/test_reactive.py`.",
+        "Tests: `tests/experiments/test_reactive.py` (fast) and "
+        "`pytest -m slow tests/experiments/test_reactive.py`.",
         "",
         "## Summary",
         "",

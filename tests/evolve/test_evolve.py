@@ -24,8 +24,8 @@ from evolve.backends import Backend, ProcessBackend
 from evolve.cli import main as evolve_main
 from evolve.config import ConfigError, load_config, resolve
 from evolve.run import Run, make_task
+from tests import REPO
 
-REPO = Path(__file__).resolve().parents[1]
 TINY = {
     "name": "tiny",
     "generations": 3,

@@ -17,7 +17,7 @@ from amos_gym.figures import plotting as P
 from amos_gym.rollout import Trace
 from amos_gym.rollout.trace import STEP_INFO
 
-REPO = Path(__file__).resolve().parents[1]
+from tests import REPO
 NOTEBOOK = REPO / "notebooks" / "02_behaviours.ipynb"
 
 

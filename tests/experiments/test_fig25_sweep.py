@@ -3,14 +3,14 @@
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
 import pytest
 
 from amos_gym.experiments import fig25_sweep as fs
 from amos_gym.experiments import reactive_scenes as rs
+from tests import REPO
 
-DOC = Path(__file__).resolve().parents[1] / "docs" / "fig25_sweep.md"
+DOC = REPO / "docs" / "fig25_sweep.md"
 ROW = 0.24
 
 

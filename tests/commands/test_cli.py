@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import matplotlib.image as mpimg
 import numpy as np
 import pytest
@@ -11,12 +9,11 @@ import pytest
 from amos_gym.cli import main
 from amos_gym.commands.params import parameter_table
 from amos_gym.neural import ParameterSet
-
-ROOT = Path(__file__).resolve().parent.parent
+from tests import REPO
 
 
 def test_parameter_doc_is_the_generated_table():
-    assert (ROOT / "docs" / "parameters.md").read_text() == parameter_table()
+    assert (REPO / "docs" / "parameters.md").read_text() == parameter_table()
 
 
 def test_every_parameter_has_a_source_and_reason():

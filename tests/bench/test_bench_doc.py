@@ -4,13 +4,12 @@ the committed results folder, and the paper's rows are measured again here."""
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
 import numpy as np
 
 from amos_gym.bench import report
+from tests import REPO
 
-REPO = Path(__file__).resolve().parents[1]
 DOC = REPO / "docs" / "benchmark.md"
 FULL = REPO / "docs" / "benchmark" / "full"
 

@@ -1,9 +1,10 @@
 """The paper's reactive behaviours in the loop (Sect. 7, Figs. 21-25), with and without noise.
 
 Fast tests run by default; the full 10-arena x 120 s comparisons are marked ``slow``
-(``pytest -m slow tests/test_reactive.py``). Under the envs' noise model a ray that sees nothing
-reads max(N(0, sigma^2), 0), above the paper's NP4 switch-off level: the paper's NP4, once on,
-stays on (its knife edge); the ``np4_bias`` preset (a deviation from the paper) unlocks it.
+(``pytest -m slow tests/experiments/test_reactive.py``). Under the envs' noise model a ray that
+sees nothing reads max(N(0, sigma^2), 0), above the paper's NP4 switch-off level: the paper's
+NP4, once on, stays on (its knife edge); the ``np4_bias`` preset (a deviation from the paper)
+unlocks it.
 """
 
 from __future__ import annotations

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -14,8 +13,9 @@ from amos_gym.control import LocomotionPolicy, SensorDrivenPolicy
 from amos_gym.experiments.behaviour import behaviour_table, check, to_markdown
 from amos_gym.experiments.behaviour_doc import COMMAND, tables
 from amos_gym.neural import ACTIONS, ParameterSet
+from tests import REPO
 
-DOC = Path(__file__).resolve().parents[1] / "docs" / "behaviour_table.md"
+DOC = REPO / "docs" / "behaviour_table.md"
 
 
 @pytest.fixture(scope="module", params=["wd06", "wd08"])

@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[1]
+from tests import REPO
 
 
 def test_benchmark_notebook_runs_on_the_committed_results(run_notebook) -> None:

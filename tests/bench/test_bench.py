@@ -20,8 +20,8 @@ from amos_gym.bench.residual import ResidualPolicy, ResidualWrapper
 from amos_gym.control import LocomotionPolicy, SensorDrivenPolicy
 from amos_gym.neural import ParameterSet
 from amos_gym.rollout import Task, evaluate, evaluate_policy, run_episode
+from tests import REPO
 
-REPO = Path(__file__).resolve().parents[1]
 RL = REPO / "configs" / "rl"
 
 
@@ -84,7 +84,7 @@ def test_bench_configs_profiles_and_errors(tmp_path: Path) -> None:
         ({"profile": "medium"}, "profile: must be one of"),
         ({"budget": 0}, "budget: Input should be greater than or equal to 1"),
         ({"budget": 2.5}, "budget: Input should be a valid integer"),
-        ({"contenders": {"x": {"kind": "dqn"}}}, "contenders.x.kind: Input should be 'paper'"),
+        ({"contenders": {"x": {"kind": "dqn"}}}, "contenders.x.kind: must be one of"),
         ({"contenders": {"x": {"kind": "paper", "tasks": ["moon"]}}}, "unknown task 'moon'"),
         ({"contenders": {"x": {"kind": "ppo", "hyperparams": "rl/none.yml"}}}, "not found"),
         ({"tasks": {"t": {"env_id": "AmosWD09-v0"}}}, "tasks.t.env_id: unknown id"),

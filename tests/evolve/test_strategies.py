@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import pickle
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from evolve.strategies import CMAES, RandomSearch
+from tests import REPO
 
 
 def _sphere(x: np.ndarray) -> float:
@@ -80,7 +80,7 @@ def test_one_interface_and_a_registry_by_name() -> None:
         task = {"env_id": "AmosWD06-v0", "controller": "sensor" if name == "ens3" else "forward"}
         cfg = resolve({"task": task, "strategy": {"name": name}})
         assert type(cfg.strategy) is cls.Settings
-    run_py = (Path(__file__).resolve().parents[1] / "evolve" / "run.py").read_text()
+    run_py = (REPO / "evolve" / "run.py").read_text()
     assert "structure" not in run_py and '"ens3"' not in run_py and '"cmaes"' not in run_py
 
 

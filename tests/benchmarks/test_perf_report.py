@@ -10,9 +10,8 @@ import json
 import math
 import subprocess
 import sys
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+from tests import REPO
 
 FIGURES = [
     "controller_b1_us_per_step",
@@ -57,8 +56,8 @@ def positive_finite(x: object) -> bool:
 def test_quick_report_writes_every_figure(tmp_path):
     out = tmp_path / "perf.json"
     proc = subprocess.run(
-        [sys.executable, str(ROOT / "benchmarks" / "perf_report.py"), "--quick", "--json", out],
-        cwd=ROOT,
+        [sys.executable, str(REPO / "benchmarks" / "perf_report.py"), "--quick", "--json", out],
+        cwd=REPO,
         capture_output=True,
         text=True,
         timeout=600,
