@@ -18,11 +18,11 @@ parameter groups CMA-ES searches; ``frozen`` and ``empty``: the modules ENS3 lea
 grows from nothing; ``seeds``: training episodes per candidate), ``paper`` (the paper's
 figures: ``speed`` in m/s).
 
-A contender: ``kind`` (``paper``, ``cmaes``, ``ens3``, ``ppo``, ``sac``, ``residual``),
-``tasks`` (names, default all), and by kind: ``preset`` (paper: a variant of
-:mod:`amos_gym.experiments.presets`), ``popsize``/``sigma0`` (evolution: candidates per
-generation, CMA-ES's initial step), ``hyperparams`` (RL: an RL Zoo file, relative to the config)
-and ``override`` (RL: settings that replace the file's).
+A contender: ``kind`` (one of :data:`.contenders.KINDS`: ``paper``, ``cmaes``, ``ens3``,
+``ppo``, ``sac``, ``residual``), ``tasks`` (names, default all), and by kind: ``preset``
+(paper: a variant of :mod:`amos_gym.experiments.presets`), ``popsize``/``sigma0`` (evolution:
+candidates per generation, CMA-ES's initial step), ``hyperparams`` (RL: an RL Zoo file,
+relative to the config) and ``override`` (RL: settings that replace the file's).
 
 An unknown key or a bad value is a :class:`~amos_gym.config.ConfigError` whose lines start with
 the key's dotted path (``tasks.wd06_walk.env_kwargs: ...``). :func:`load_config` returns the
@@ -39,15 +39,13 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, StrictFloat, StrictInt, field_validator
 
+from amos_gym.bench.contenders import KINDS
 from amos_gym.config import ConfigError, StrictModel, load_yaml, validate
 from amos_gym.config import dump as _dump
 
 __all__ = ["BenchConfig", "ConfigError", "Contender", "Evaluation", "TaskEvolve", "TaskSpec",
            "dump", "load_config", "resolve"]  # fmt: skip
 
-KINDS = ("paper", "cmaes", "ens3", "ppo", "sac", "residual")
-EVOLUTION = ("cmaes", "ens3")
-RL = {"ppo": "ppo", "sac": "sac", "residual": "ppo"}  # kind -> SB3 algorithm
 PROFILES = ("quick", "full")
 #: Mappings replaced as a whole by an override (a profile's robustness grid is its own).
 REPLACE = ("conditions",)
@@ -117,13 +115,20 @@ class TaskSpec(StrictModel):
 class Contender(StrictModel):
     """A controller that every one of its tasks trains (unless ``paper``) and evaluates."""
 
-    kind: Literal["paper", "cmaes", "ens3", "ppo", "sac", "residual"]
+    kind: str  # a name of amos_gym.bench.contenders.KINDS
     tasks: list[str] | None = None  # None: every task
     preset: str = "paper"
     popsize: Annotated[int, Field(strict=True, ge=2)] = 8
     sigma0: Positive = 0.15
     hyperparams: str | None = None
     override: dict[str, Any] = Field(default_factory=dict)
+
+    @field_validator("kind")
+    @classmethod
+    def _kind(cls, v: str) -> str:
+        if v not in KINDS:
+            raise ValueError(f"must be one of {list(KINDS)}, got {v!r}")
+        return v
 
     @field_validator("preset")
     @classmethod
@@ -190,7 +195,6 @@ def overlay(base: Mapping[str, Any], data: Mapping[str, Any]) -> dict[str, Any]:
 def _check(cfg: BenchConfig, root: Path) -> None:
     """What one section cannot check alone: contenders' tasks and RL files, and the grid on
     every task."""
-    import importlib.util
 
     from amos_gym.bench import zoo
     from amos_gym.bench.conditions import conditions
@@ -204,13 +208,13 @@ def _check(cfg: BenchConfig, root: Path) -> None:
         for t in c.tasks:
             if t not in tasks:
                 raise ConfigError(f"{w}.tasks: unknown task {t!r} (tasks: {', '.join(tasks)})")
-        if c.kind not in RL:
+        kind = KINDS[c.kind]
+        try:
+            kind.check(c, w)
+        except ValueError as e:
+            raise ConfigError(str(e)) from None
+        if kind.family != "rl":
             continue
-        for pkg in ("stable_baselines3", "torch"):
-            if importlib.util.find_spec(pkg) is None:
-                raise ConfigError(f"{w}.kind: {c.kind} needs {pkg}: pip install 'amos-gym[rl]'")
-        if not c.hyperparams:
-            raise ConfigError(f"{w}.hyperparams: an RL Zoo hyperparameter file is needed")
         path = (root / c.hyperparams).resolve()
         if not path.is_file():
             raise ConfigError(f"{w}.hyperparams: file {c.hyperparams!r} not found")
@@ -221,7 +225,7 @@ def _check(cfg: BenchConfig, root: Path) -> None:
             c.hyperparams = str(path)
         for t in c.tasks:
             try:
-                zoo.load(path, RL[c.kind], tasks[t].env_id)
+                zoo.load(path, kind.algorithm, tasks[t].env_id)
             except ValueError as e:
                 raise ConfigError(f"{w}.hyperparams: {e}") from None
     for name, t in tasks.items():

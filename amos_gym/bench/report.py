@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from amos_gym.bench import suite
+from amos_gym.bench.contenders import KINDS
 from amos_gym.records import atomic_write, code_version, write_json
 
 #: Table columns: metric -> (heading, scale, format).
@@ -115,12 +116,12 @@ def curves(cfg: Mapping[str, Any], out: Path) -> dict[str, Any]:
     for task in cfg["tasks"]:
         res[task] = {}
         for cname, c in cfg["contenders"].items():
-            if c["kind"] == "paper" or task not in c["tasks"]:
+            if not KINDS[c["kind"]].trains or task not in c["tasks"]:
                 continue
             runs = []
             for seed in cfg["train_seeds"]:
                 d = suite.Job(task, cname, seed).train_dir(out)
-                if c["kind"] in ("cmaes", "ens3"):
+                if KINDS[c["kind"]].family == "evolution":
                     if not (d / "progress.csv").is_file():
                         continue
                     with open(d / "progress.csv") as f:
@@ -144,11 +145,12 @@ def training_configs(cfg: Mapping[str, Any], out: Path) -> dict[str, Any]:
 
     res: dict[str, Any] = {}
     for cname, c in cfg["contenders"].items():
-        if c["kind"] == "paper":
+        kind = KINDS[c["kind"]]
+        if not kind.trains:
             continue
         res[cname] = {}
         for task in c["tasks"]:
-            if c["kind"] in ("cmaes", "ens3"):
+            if kind.family == "evolution":
                 runs = {}
                 for seed in cfg["train_seeds"]:
                     f = suite.Job(task, cname, seed).train_dir(out) / "config.yaml"
@@ -157,7 +159,7 @@ def training_configs(cfg: Mapping[str, Any], out: Path) -> dict[str, Any]:
                 res[cname][task] = runs
             else:
                 # the file's section with the contender's overrides and the budget
-                res[cname][task] = dict(suite.hyperparams(dict(cfg), suite.Job(task, cname, 0)).raw)
+                res[cname][task] = dict(kind.hyperparams(cfg, suite.Job(task, cname, 0)).raw)
     return res
 
 
@@ -222,7 +224,7 @@ def learning_curves_figure(cfg: Mapping[str, Any], agg: Mapping[str, Any],
             ys = []
             for r in runs:
                 x, y = np.asarray(r["env_steps"]), np.asarray(r["return"])
-                if cfg["contenders"][cname]["kind"] not in ("cmaes", "ens3") and len(y) > 10:
+                if KINDS[cfg["contenders"][cname]["kind"]].family != "evolution" and len(y) > 10:
                     y = np.convolve(y, np.ones(10) / 10, mode="valid")  # rolling mean
                     x = x[9:]
                 ys.append(np.interp(grid, x, y, left=np.nan, right=np.nan))
@@ -230,7 +232,7 @@ def learning_curves_figure(cfg: Mapping[str, Any], agg: Mapping[str, Any],
             with warnings.catch_warnings():  # grid points before a seed's first episode: NaN
                 warnings.simplefilter("ignore", RuntimeWarning)
                 m, lo, hi = np.nanmean(ys, 0), np.nanmin(ys, 0), np.nanmax(ys, 0)
-            evo = cfg["contenders"][cname]["kind"] in ("cmaes", "ens3")
+            evo = KINDS[cfg["contenders"][cname]["kind"]].family == "evolution"
             if evo:  # one point per generation: mark them (a short run has one or two)
                 px = np.concatenate([r["env_steps"] for r in runs])
                 py = np.concatenate([r["return"] for r in runs])
@@ -239,7 +241,7 @@ def learning_curves_figure(cfg: Mapping[str, Any], agg: Mapping[str, Any],
             if len(ys) > 1:
                 ax.fill_between(grid, lo, hi, color=colour[cname], alpha=0.15, lw=0)
         for cname, e in agg[task].items():
-            if cfg["contenders"][cname]["kind"] == "paper":
+            if not KINDS[cfg["contenders"][cname]["kind"]].trains:
                 ax.axhline(e["conditions"]["nominal"]["episode_return"][0], color=colour[cname],
                            ls="--", lw=1, label=f"{cname} (held-out)")  # fmt: skip
         ax.set(title=task, xlabel="env steps", ylabel="training episode return")

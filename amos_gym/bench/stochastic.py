@@ -15,6 +15,7 @@ import numpy as np
 import yaml
 
 from amos_gym.bench import agents, suite
+from amos_gym.bench.contenders import KINDS
 
 
 class Sampled:
@@ -41,13 +42,14 @@ def compare(out: str | Path, seed: int = 0) -> list[str]:
     cfg = yaml.safe_load((out / "config.yaml").read_text())
     rows = ["| task | contender | deterministic | sampled |", "|---|---|---|---|"]
     for cname, c in cfg["contenders"].items():
-        if c["kind"] not in ("ppo", "sac"):
+        kind = KINDS[c["kind"]]
+        if kind.family != "rl" or kind.residual:
             continue
         for task in c["tasks"]:
             det, sam = [], []
             for s in cfg["train_seeds"]:
                 job = suite.Job(task, cname, s)
-                hp, d = suite.hyperparams(cfg, job), job.train_dir(out)
+                hp, d = kind.hyperparams(cfg, job), job.train_dir(out)
                 t = suite.eval_task(cfg, job, dict(cfg["tasks"][task]["env_kwargs"]))
                 seeds, opts = suite.heldout(cfg, t)
                 torch.manual_seed(seed)

@@ -20,7 +20,6 @@ import json
 import signal
 import time
 import traceback
-from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from multiprocessing import get_context
@@ -30,14 +29,12 @@ from typing import Any
 import numpy as np
 
 from amos_gym.bench.conditions import conditions, key
-from amos_gym.bench.config import EVOLUTION, RL
+from amos_gym.bench.contenders import OBJECTIVE, kind_of
 from amos_gym.records import write_json
 
 #: Metrics kept per episode (names of :data:`amos_gym.rollout.metrics.METRICS`).
 METRICS = ("episode_return", "forward_velocity", "distance", "cost_of_transport", "fell",
            "collision_events", "stuck_time", "ground_covered", "duration")  # fmt: skip
-#: What the evolution contenders maximise: the task's return, as RL does.
-OBJECTIVE = "episode_return"
 
 
 @dataclass(frozen=True)
@@ -59,24 +56,22 @@ class Job:
 
 def jobs(cfg: dict[str, Any]) -> list[Job]:
     """Every job of a config, the costliest kinds first (so that workers finish together)."""
-    order = {"sac": 0, "residual": 1, "ppo": 2, "ens3": 3, "cmaes": 4, "paper": 5}
     out = []
     for cname, c in cfg["contenders"].items():
         for t in c["tasks"]:
-            seeds = [None] if c["kind"] == "paper" else cfg["train_seeds"]
+            seeds = cfg["train_seeds"] if kind_of(cfg, cname).trains else [None]
             out += [Job(t, cname, s) for s in seeds]
-    return sorted(out, key=lambda j: order[cfg["contenders"][j.contender]["kind"]])
+    return sorted(out, key=lambda j: kind_of(cfg, j.contender).cost)
 
 
 # ---------------------------------------------------------------------------- tasks
 def eval_task(cfg: dict[str, Any], job: Job, env_kwargs: dict[str, Any]):
-    """The :class:`~amos_gym.rollout.Task` a contender is evaluated on (ENS3's networks are
-    sensor-driven controllers, so they run as ``sensor`` on every task)."""
+    """The :class:`~amos_gym.rollout.Task` a contender is evaluated on (its kind names the
+    controller: ENS3's networks are sensor-driven, so they run as ``sensor`` on every task)."""
     from amos_gym.rollout import Task
 
     t = cfg["tasks"][job.task]
-    kind = cfg["contenders"][job.contender]["kind"]
-    controller = "sensor" if kind == "ens3" else t["controller"]
+    controller = kind_of(cfg, job.contender).controller(t)
     return Task(t["env_id"], float(t["seconds"]), controller, OBJECTIVE, env_kwargs)
 
 
@@ -91,108 +86,11 @@ def heldout(cfg: dict[str, Any], task: Any) -> tuple[list[int], list[dict[str, A
     return seeds, None
 
 
-def hyperparams(cfg: dict[str, Any], job: Job):
-    """The RL Zoo section of an RL job, with the contender's overrides and the budget."""
-    from amos_gym.bench import zoo
-
-    c = cfg["contenders"][job.contender]
-    env_id = cfg["tasks"][job.task]["env_id"]
-    hp = zoo.load(c["hyperparams"], RL[c["kind"]], env_id)
-    section = {**hp.raw, **c["override"], "n_timesteps": cfg["budget"]}
-    return zoo.parse(section, RL[c["kind"]], env_id)
-
-
-def evolve_config(cfg: dict[str, Any], job: Job, steps: int) -> dict[str, Any]:
-    """The evolution config (:mod:`evolve.config` keys) of an evolution job, its generations
-    sized to the budget: ``budget // ((popsize * seeds + 1) * steps)`` generations, each
-    ``popsize`` candidates on the training seeds and the generation's best once more on one
-    held-out seed."""
-    t, c = cfg["tasks"][job.task], cfg["contenders"][job.contender]
-    kind, seed = c["kind"], int(job.seed)
-    n = int(t["evolve"]["seeds"])
-    per_gen = (c["popsize"] * n + 1) * steps
-    search: dict[str, Any] = {"start": "paper"}
-    if kind == "ens3":
-        search["empty"] = list(t["evolve"]["empty"])
-        if t["evolve"]["frozen"] is not None:
-            search["frozen"] = list(t["evolve"]["frozen"])
-        strategy = {"name": "ens3", "popsize": c["popsize"]}
-    else:
-        search["params"] = list(t["evolve"]["params"])
-        strategy = {"name": "cmaes", "popsize": c["popsize"], "sigma0": c["sigma0"]}
-    return {
-        "name": f"{job.task}_{job.contender}_{job.tag}",
-        "seed": seed,
-        "generations": max(1, cfg["budget"] // per_gen),
-        "task": {
-            "env_id": t["env_id"],
-            "seconds": float(t["seconds"]),
-            "controller": "sensor" if kind == "ens3" else t["controller"],
-            "objective": OBJECTIVE,
-            "env_kwargs": dict(t["env_kwargs"]),
-        },
-        "search": search,
-        "strategy": strategy,
-        # training episodes: seeds 100 * seed + i, never the held-out ones (>= evaluation.seed)
-        "evaluation": {
-            "seeds": [100 * seed + i for i in range(n)],
-            "heldout_seeds": [100 * seed + 50],
-            "threads": 1,
-            "chunk_size": c["popsize"],
-        },
-        "backend": {"name": "serial", "workers": 1},
-    }
-
-
-def _evolve(d: Path, ecfg: dict[str, Any]) -> dict[str, Any]:
-    """Run (or continue, from its checkpoint) the evolution ``ecfg`` in ``d`` through
-    :func:`evolve.api.evolve`; ``{env_steps, wall_time}`` of its result."""
-    from evolve.api import evolve
-    from evolve.config import resolve
-
-    res = evolve(resolve(ecfg), d, resume=True)
-    return {"env_steps": res.env_steps, "wall_time": round(res.wall_time, 3)}
-
-
 # ---------------------------------------------------------------------------- training
 def train(cfg: dict[str, Any], out: Path, job: Job) -> dict[str, Any]:
     """Train (or finish training) one job; ``{env_steps, wall_time}``."""
-    kind = cfg["contenders"][job.contender]["kind"]
-    if kind == "paper":
-        return {"env_steps": 0, "wall_time": 0.0}
-    d = job.train_dir(out)
     task = eval_task(cfg, job, dict(cfg["tasks"][job.task]["env_kwargs"]))
-    if kind in EVOLUTION:
-        return _evolve(d, evolve_config(cfg, job, task.steps))
-    from amos_gym.bench import agents
-
-    hp = hyperparams(cfg, job)
-    res = agents.train(d, hp, dict(cfg["tasks"][job.task]["env_kwargs"]), task.steps,
-                       int(job.seed), cfg["budget"], cfg["checkpoint_every"])  # fmt: skip
-    return {"env_steps": res["env_steps"], "wall_time": res["wall_time"]}
-
-
-def _evaluator(cfg: dict[str, Any], out: Path, job: Job) -> Callable[[Any, list, Any], Any]:
-    """``f(task, seeds, options) -> Evaluation`` for the job's trained contender."""
-    from amos_gym.rollout import evaluate, evaluate_policy
-
-    c = cfg["contenders"][job.contender]
-    kind = c["kind"]
-    if kind == "paper":
-        from amos_gym.experiments.presets import variant
-
-        params = variant(c["preset"])
-        return lambda task, seeds, opts: evaluate(task, [params], seeds, threads=1, options=opts)
-    d = job.train_dir(out)
-    if kind in EVOLUTION:
-        best = d / "best.json"
-        return lambda task, seeds, opts: evaluate(task, [best], seeds, threads=1, options=opts)
-    from amos_gym.bench import agents
-
-    hp = hyperparams(cfg, job)
-    return lambda task, seeds, opts: evaluate_policy(
-        task, lambda rows: agents.batch_policy(d, hp, rows), seeds, threads=1, options=opts
-    )
+    return kind_of(cfg, job.contender).train(cfg, job, out, task.steps)
 
 
 def run_job(cfg: dict[str, Any], out: str | Path, job: Job) -> dict[str, Any]:
@@ -202,7 +100,7 @@ def run_job(cfg: dict[str, Any], out: str | Path, job: Job) -> dict[str, Any]:
     if path.is_file():
         return json.loads(path.read_text())
     trained = train(cfg, out, job)
-    f = _evaluator(cfg, out, job)
+    f = kind_of(cfg, job.contender).evaluator(cfg, job, out)
     t = cfg["tasks"][job.task]
     done: dict[tuple, dict[str, Any]] = {}
     record: dict[str, Any] = {"task": job.task, "contender": job.contender, "seed": job.seed,
