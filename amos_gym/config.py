@@ -188,3 +188,36 @@ def dump(model: BaseModel | Mapping[str, Any]) -> str:
     """YAML of a config (model fields in declaration order)."""
     data = model.model_dump(mode="json") if isinstance(model, BaseModel) else dict(model)
     return yaml.safe_dump(data, sort_keys=False)
+
+
+# ------------------------------------------------------------- checks shared by the configs
+def registered_ids(ids: str | Sequence[str]) -> str | Sequence[str]:
+    """``ids`` (an env id or a list) if every one is a registered id, else ``ValueError``."""
+    import gymnasium as gym
+
+    import amos_gym  # noqa: F401  (registers the ids)
+
+    for env_id in [ids] if isinstance(ids, str) else ids:
+        if env_id not in gym.registry:
+            raise ValueError(f"unknown id {env_id!r}")
+    return ids
+
+
+def controller_name(name: str) -> str:
+    """``name`` if it is ``sensor`` or a Table 1 pattern, else ``ValueError``."""
+    from amos_gym.neural.patterns import PATTERNS
+
+    if name != "sensor" and name not in PATTERNS:
+        raise ValueError(f"must be 'sensor' or a Table 1 pattern ({', '.join(PATTERNS)}), "
+                         f"got {name!r}")  # fmt: skip
+    return name
+
+
+def env_kwargs_for(ids: str | Sequence[str], kwargs: dict[str, Any]) -> dict[str, Any]:
+    """``kwargs`` if every env of ``ids`` takes them (batched evaluation: no rendering
+    arguments), else ``ValueError`` naming the first bad key and the valid ones."""
+    from amos_gym.envs.arguments import check_env_kwargs
+
+    for env_id in [ids] if isinstance(ids, str) else ids:
+        check_env_kwargs(env_id, kwargs, rendering=False)
+    return kwargs

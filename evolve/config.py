@@ -26,7 +26,16 @@ from typing import Annotated, Any, Literal, Union
 import yaml
 from pydantic import BeforeValidator, Field, ValidationInfo, field_validator, model_validator
 
-from amos_gym.config import ConfigError, StrictModel, apply_overrides, load_yaml, validate
+from amos_gym.config import (
+    ConfigError,
+    StrictModel,
+    apply_overrides,
+    controller_name,
+    env_kwargs_for,
+    load_yaml,
+    registered_ids,
+    validate,
+)
 from evolve.ens3 import ENS3Settings
 from evolve.strategies import STRATEGIES, CMAESSettings, RandomSettings
 
@@ -94,34 +103,17 @@ class TaskSection(StrictModel):
     @field_validator("env_id")
     @classmethod
     def _registered(cls, v: str | list[str]) -> str | list[str]:
-        import gymnasium as gym
-
-        import amos_gym  # noqa: F401  (registers the ids)
-
-        for env_id in _ids(v):
-            if env_id not in gym.registry:
-                raise ValueError(f"unknown id {env_id!r}")
-        return v
+        return registered_ids(v)  # type: ignore[return-value]
 
     @field_validator("controller")
     @classmethod
     def _controller(cls, v: str) -> str:
-        from amos_gym.neural.patterns import PATTERNS
-
-        if v != "sensor" and v not in PATTERNS:
-            raise ValueError(
-                f"must be 'sensor' or a Table 1 pattern ({', '.join(PATTERNS)}), got {v!r}"
-            )
-        return v
+        return controller_name(v)
 
     @field_validator("env_kwargs")
     @classmethod
     def _env_kwargs(cls, v: dict[str, Any], info: ValidationInfo) -> dict[str, Any]:
-        from amos_gym.envs.arguments import check_env_kwargs
-
-        for env_id in _ids(info.data.get("env_id", [])):
-            check_env_kwargs(env_id, v, rendering=False)
-        return v
+        return env_kwargs_for(info.data.get("env_id", []), v)
 
 
 class SearchSection(StrictModel):

@@ -40,7 +40,15 @@ from typing import Annotated, Any, Literal
 from pydantic import Field, StrictFloat, StrictInt, field_validator
 
 from amos_gym.bench.contenders import KINDS
-from amos_gym.config import ConfigError, StrictModel, load_yaml, validate
+from amos_gym.config import (
+    ConfigError,
+    StrictModel,
+    controller_name,
+    env_kwargs_for,
+    load_yaml,
+    registered_ids,
+    validate,
+)
 from amos_gym.config import dump as _dump
 
 __all__ = ["BenchConfig", "ConfigError", "Contender", "Evaluation", "TaskEvolve", "TaskSpec",
@@ -85,31 +93,19 @@ class TaskSpec(StrictModel):
     @field_validator("env_id")
     @classmethod
     def _registered(cls, v: str) -> str:
-        import gymnasium as gym
-
-        import amos_gym  # noqa: F401  (registers the ids)
-
-        if v not in gym.registry:
-            raise ValueError(f"unknown id {v!r}")
-        return v
+        return registered_ids(v)
 
     @field_validator("controller")
     @classmethod
     def _controller(cls, v: str) -> str:
-        from amos_gym.neural.patterns import PATTERNS
-
-        if v != "sensor" and v not in PATTERNS:
-            raise ValueError(f"must be 'sensor' or a Table 1 pattern, got {v!r}")
-        return v
+        return controller_name(v)
 
     @field_validator("env_kwargs")
     @classmethod
     def _arguments(cls, v: dict[str, Any], info: Any) -> dict[str, Any]:
-        from amos_gym.envs.arguments import check_env_kwargs
-
-        if "env_id" in info.data:  # else the id's own error is reported
-            check_env_kwargs(info.data["env_id"], v, rendering=False)
-        return v
+        if "env_id" not in info.data:  # the id's own error is reported
+            return v
+        return env_kwargs_for(info.data["env_id"], v)
 
 
 class Contender(StrictModel):

@@ -7,7 +7,6 @@ import pytest
 
 from amos_gym.contract import SENSOR_NAMES
 from amos_gym.neural import (
-    LocomotionController,
     Network,
     ParameterSet,
     SensorDrivenController,
@@ -16,18 +15,6 @@ from amos_gym.neural.analysis import hysteresis_sweep
 from amos_gym.neural.np3_train import XNOR_T, shipped_record, train_np3
 from amos_gym.neural.preprocessing import add_np1, add_np2, add_np4
 from amos_gym.neural.runner import NetworkRunner
-
-
-def run(ctrl: LocomotionController, steps: int, signals=(), skip: int = 100, **kw):
-    """Step ``ctrl``; return the motor outputs and named signals after ``skip`` steps."""
-    motors, sig = [], {k: [] for k in signals}
-    for t in range(steps + skip):
-        m = ctrl.step(**kw)
-        if t >= skip:
-            motors.append(m[0].copy())
-            for k in signals:
-                sig[k].append(ctrl.signal(k)[0])
-    return np.array(motors), {k: np.array(v) for k, v in sig.items()}
 
 
 # -- NP1, NP2 (Sect. 6.1, Fig. 18) --------------------------------------------------------
