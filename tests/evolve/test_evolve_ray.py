@@ -12,7 +12,7 @@ def test_ray_backend_matches_serial(tmp_path: Path) -> None:
     from evolve.backends import Backend, RayBackend
     from evolve.config import resolve
     from evolve.run import Run
-    from tests.test_evolve import TINY, _figures
+    from tests.evolve.test_evolve import TINY, _figures
 
     serial = Run.create(resolve(TINY), tmp_path / "serial", Backend())
     serial.run(progress=False)
