@@ -243,7 +243,7 @@ def test_ctrl_c_saves_names_the_resume_command_and_exits_130(tmp_path: Path) -> 
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
     assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err
-    saved = len(_figures(out))
+    saved = len(Run.load_checkpoint(out)[0]["rows"])  # progress.csv follows the checkpoint
     assert 1 <= saved < 40
     assert f"generation {saved} of 40 is saved in {out}" in err
     assert f"amos evolve --resume {out}" in err
