@@ -11,7 +11,11 @@ implementation. :meth:`Rows.step` reads top to bottom:
 
 1. actuation: check the action rows, map them onto servo targets, delay them by the latency;
 2. the scenario's script (``pre_step``: pursuer, flips) on the rows' state;
-3. physics: every row ``frame_skip`` x ``mj_step``, threads over rows (:mod:`.physics`);
+3. physics: every row ``frame_skip`` x ``mj_step``: R = 1 (or ``datas=`` given) on the rows'
+   live ``MjData``, else on a persistent ``mujoco.batch.Batch`` over native threads
+   (:mod:`.physics`; the same bits either way). A task's hooks reach a row's MjData fields
+   through ``rows.physics.field(row, name)`` and its whole ``MjData`` through
+   ``rows.physics.open(row)`` / ``commit(row)``;
 4. kinematics of the trunk and sensing with noise (:mod:`.sensing`): the step's info (pose,
    velocities, power, true UD, foot contacts);
 5. the scenario measures the step (``measure``: advances its state, adds its measurements);
@@ -263,7 +267,8 @@ class Rows:
         if model is None:
             model = shared_model(scenario, width, height)
         self.model = model
-        self.datas = datas if datas is not None else [mujoco.MjData(model) for _ in range(self.n)]
+        if datas is not None and len(datas) != self.n:
+            raise ValueError(f"got {len(datas)} MjData for {self.n} rows")
         self.index = index = SceneIndex.build(
             model, robot, scenario.drive_tail, scenario.obstacle_geoms(model)
         )
@@ -273,9 +278,13 @@ class Rows:
         )
         self.actuation = Actuation(model, index, scenario.drive_tail)
         self.delay = ServoDelay(self.n, scenario.servo_latency, len(index.act_ids))
-        self.physics = Physics(
-            model, self.datas, index.qadr, index.act_ids, scenario.frame_skip, threads
-        )
+        args = (index.qadr, index.act_ids, scenario.frame_skip, threads)
+        if datas is None and self.n > 1:  # the batch backend; else every row a live MjData
+            self.physics = Physics.batched(model, self.n, *args)
+        else:
+            if datas is None:
+                datas = [mujoco.MjData(model)]
+            self.physics = Physics(model, datas, *args)
         self.rngs: list[np.random.Generator] = [np.random.default_rng(0)] * self.n
         task_width = sum(size for size, _, _ in scenario.obs_groups().values())
         self.task_values = np.zeros((self.n, task_width))  # the task groups' values per row
@@ -300,6 +309,16 @@ class Rows:
         self.physics.close()
 
     @property
+    def datas(self) -> list[mujoco.MjData]:
+        """Every row's ``MjData``: the live ones with the live-data backend (one row, or
+        ``datas=`` given), else copies (see :mod:`.physics`; write through
+        ``physics.field`` / ``physics.open``)."""
+        physics = self.physics
+        if physics.datas is not None:
+            return physics.datas
+        return [physics.snapshot(row) for row in range(self.n)]
+
+    @property
     def observation_structure(self) -> dict[str, slice]:
         return self.sensing.structure
 
@@ -313,12 +332,11 @@ class Rows:
         """Start new episodes in rows ``idx`` with the generators ``rngs`` (one per row)."""
         idx = np.asarray(idx, dtype=np.intp)
         model, index, scenario, state = self.model, self.index, self.scenario, self.state
-        noise = scenario.reset_noise_scale
+        noise, physics = scenario.reset_noise_scale, self.physics
+        physics.reset_rows(idx)
         for i, row in enumerate(idx.tolist()):
             rng = rngs[i]
             self.rngs[row] = rng
-            data = self.datas[row]
-            mujoco.mj_resetData(model, data)
             qpos = index.home_qpos.copy()
             qvel = np.zeros(model.nv)
             if noise > 0:
@@ -327,10 +345,9 @@ class Rows:
             row_options = (options[i] if options else None) or {}
             scenario.reset_row(state, self, row, qpos, qvel, row_options)
             self.task_values[row] = scenario.obs_values(state, row)
-            data.qpos[:] = qpos
-            data.qvel[:] = qvel
-            mujoco.mj_forward(model, data)
-            data.ctrl[:] = index.home_ctrl
+            physics.set_state(row, qpos, qvel)
+        physics.forward(idx)
+        physics.set_ctrl(idx, index.home_ctrl)
         self.delay.reset(idx, index.home_ctrl[index.act_ids])
         self.physics.capture(idx)
         root = self.physics.root[idx]

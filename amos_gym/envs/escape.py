@@ -90,21 +90,22 @@ class EscapeScenario(Scenario):
         state.gap[row] = math.nan
         state.t[row] = 0.0
         state.last_ds[row] = 0.0
-        data = rows.datas[row]
-        data.mocap_pos[state.pursuer] = _PARK
-        data.mocap_quat[state.pursuer] = (1.0, 0.0, 0.0, 0.0)
+        field = rows.physics.field
+        field(row, "mocap_pos")[state.pursuer] = _PARK
+        field(row, "mocap_quat")[state.pursuer] = (1.0, 0.0, 0.0, 0.0)
 
     def _place(self, state: EscapeState, rows: Rows, row: int) -> None:
-        data = rows.datas[row]
+        field = rows.physics.field
+        mocap_pos = field(row, "mocap_pos")
         if state.phase[row] in (_HIDDEN, _GONE):
-            data.mocap_pos[state.pursuer] = _PARK
+            mocap_pos[state.pursuer] = _PARK
             return
         yaw = float(rows.yaw[row])
         c, s = math.cos(yaw), math.sin(yaw)
-        rx, ry, _ = data.site_xpos[rows.index.rp_site].tolist()
+        rx, ry, _ = field(row, "site_xpos")[rows.index.rp_site].tolist()
         back = float(state.gap[row]) + PURSUER_HALF[0]
-        data.mocap_pos[state.pursuer] = (rx - c * back, ry - s * back, PURSUER_HALF[2] + 1e-3)
-        data.mocap_quat[state.pursuer] = (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
+        mocap_pos[state.pursuer] = (rx - c * back, ry - s * back, PURSUER_HALF[2] + 1e-3)
+        field(row, "mocap_quat")[state.pursuer] = (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
 
     def pre_step(self, state: EscapeState, rows: Rows, idx: np.ndarray) -> None:
         # The pursuer's pose for the coming step, from the state at its start.

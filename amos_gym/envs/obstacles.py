@@ -87,9 +87,9 @@ class ObstaclesScenario(Scenario):
             seed = int(rows.rngs[row].integers(2**31 - 1))
         arena = make_arena(int(seed), size=self.arena_size)
         state.arenas[row] = arena
-        data = rows.datas[row]
-        data.mocap_pos[state.mocap_ids] = arena.pos
-        data.mocap_quat[state.mocap_ids] = arena.quat
+        field = rows.physics.field
+        field(row, "mocap_pos")[state.mocap_ids] = arena.pos
+        field(row, "mocap_quat")[state.mocap_ids] = arena.quat
         x, y, yaw = arena.start
         rows.index.set_yaw_xy(qpos, x, y, yaw)
         state.collisions[row] = state.events[row] = 0
@@ -112,7 +112,7 @@ class ObstaclesScenario(Scenario):
         state.path_length[idx] += info["step_distance"]
         index, model = rows.index, rows.model
         hit = np.array(
-            [index.obstacle_contacts(model, rows.datas[row]) > 0 for row in idx.tolist()]
+            [index.obstacle_contacts(model, rows.physics.open(row)) > 0 for row in idx.tolist()]
         )
         state.collisions[idx] += hit
         state.events[idx] += hit & ~state.in_collision[idx]

@@ -89,7 +89,7 @@ class ReflexScenario(Scenario):
 
     def _flip(self, state: ReflexState, rows: Rows, row: int) -> None:
         """Turn the row's robot over about its heading axis (see the env docstring)."""
-        model, data, a = rows.model, rows.datas[row], rows.index.qadr
+        model, data, a = rows.model, rows.physics.open(row), rows.index.qadr
         yaw = float(rows.yaw[row])
         turn = np.array([0.0, math.cos(yaw), math.sin(yaw), 0.0])  # 180 deg about heading
         quat = np.zeros(4)
@@ -99,6 +99,7 @@ class ReflexScenario(Scenario):
         mujoco.mj_kinematics(model, data)
         data.qpos[a + 2] += self.clearance - self._lowest_point(state.geoms, model, data)
         mujoco.mj_forward(model, data)
+        rows.physics.commit(row)
 
     def pre_step(self, state: ReflexState, rows: Rows, idx: np.ndarray) -> None:
         for row in idx.tolist():
