@@ -5,10 +5,16 @@ control step writes every row's controls and reads back every row's ``sensordata
 ``Rows.step`` does), control steps per second of:
 
 - ``loop``: a plain Python loop of ``mujoco.mj_step`` over R ``MjData`` (one thread);
-- ``pool``: the envs' :class:`amos_gym.envs.physics.Physics` (each row's own ``MjData`` on a
-  persistent Python thread pool, ``mj_step`` releasing the GIL), on 1 and 2 threads;
-- ``batch``: ``mujoco.batch.Batch(model, R, nthread, persistent=True)``: ``bind("ctrl")``
+- ``live``: the envs' :class:`amos_gym.envs.physics.Physics` on R live ``MjData`` (the backend
+  of the single env and of ``Rows(datas=...)``: a loop on the caller's thread);
+- ``physics``: the envs' :meth:`Physics.batched <amos_gym.envs.physics.Physics.batched>` (the
+  backend of ``Rows`` of R > 1: a persistent ``mujoco.batch.Batch``, plus the buffers the envs
+  read), on 1 and 2 threads;
+- ``batch``: ``mujoco.batch.Batch(model, R, nthread, persistent=True)`` itself: ``bind("ctrl")``
   written, ``step(None, frame_skip)``, ``bind("sensordata")`` read, on 1 and 2 threads.
+
+(Until issue 15 the envs stepped R > 1 on a Python thread pool over the rows' ``MjData``; that
+backend is gone, ``live`` is its one-thread path.)
 
 Before timing it checks that the three give the same ``qpos`` bit for bit after 50 control
 steps from the same states under the same controls (the invariants of the envs need that). Only
@@ -81,18 +87,29 @@ def run_loop(model, qpos, qvel, ctrl, frame_skip) -> Run:
     return np.array([d.qpos for d in datas]), time.perf_counter() - t0
 
 
-def run_pool(model, qpos, qvel, ctrl, frame_skip, threads, ix) -> Run:
+def run_live(model, qpos, qvel, ctrl, frame_skip, ix) -> Run:
     datas = _datas(model, qpos, qvel)
-    ph = Physics(model, datas, ix.qadr, np.arange(model.nu), frame_skip, threads)
+    ph = Physics(model, datas, ix.qadr, np.arange(model.nu), frame_skip)
     rows = np.arange(len(datas))
-    try:
-        t0 = time.perf_counter()
-        for c in ctrl:
-            ph.step(rows, c)
-        dt = time.perf_counter() - t0
-    finally:
-        ph.close()
-    return np.array([d.qpos for d in datas]), dt
+    t0 = time.perf_counter()
+    for c in ctrl:
+        ph.step(rows, c)
+    return np.array([d.qpos for d in datas]), time.perf_counter() - t0
+
+
+def run_physics(model, qpos, qvel, ctrl, frame_skip, threads, ix) -> Run:
+    rows = np.arange(len(qpos))
+    ph = Physics.batched(model, len(rows), ix.qadr, np.arange(model.nu), frame_skip, threads)
+    for r in rows.tolist():
+        ph.set_state(r, qpos[r], qvel[r])
+    ph.forward(rows)
+    t0 = time.perf_counter()
+    for c in ctrl:
+        ph.step(rows, c)
+    dt = time.perf_counter() - t0
+    out = np.array([ph.field(r, "qpos") for r in rows.tolist()])
+    ph.close()
+    return out, dt
 
 
 def run_batch(model, qpos, qvel, ctrl, frame_skip, threads) -> Run:
@@ -113,8 +130,9 @@ def run_batch(model, qpos, qvel, ctrl, frame_skip, threads) -> Run:
 def methods(model, qpos, qvel, frame_skip, ix) -> dict[str, Callable[[np.ndarray], Run]]:
     return {
         "loop": lambda c: run_loop(model, qpos, qvel, c, frame_skip),
-        "pool 1": lambda c: run_pool(model, qpos, qvel, c, frame_skip, 1, ix),
-        "pool 2": lambda c: run_pool(model, qpos, qvel, c, frame_skip, 2, ix),
+        "live": lambda c: run_live(model, qpos, qvel, c, frame_skip, ix),
+        "physics 1": lambda c: run_physics(model, qpos, qvel, c, frame_skip, 1, ix),
+        "physics 2": lambda c: run_physics(model, qpos, qvel, c, frame_skip, 2, ix),
         "batch 1": lambda c: run_batch(model, qpos, qvel, c, frame_skip, 1),
         "batch 2": lambda c: run_batch(model, qpos, qvel, c, frame_skip, 2),
     }

@@ -3,7 +3,8 @@
 :func:`evaluate` runs B candidates x S seeds as R = B * S rows of one
 :class:`~amos_gym.envs.core.Rows` (the envs' own step: same actuation, sensing, noise, scripts
 and rewards), driven by one batched controller (one network row per episode). The physics of
-every row's own ``MjData`` runs in one call per control step on a persistent thread pool. Rows
+every row runs in one call per control step on a persistent ``mujoco.batch.Batch`` (native
+threads; one row: its live ``MjData``; :mod:`amos_gym.envs.physics`). Rows
 whose episode ended are masked. Each row is recorded as a :class:`~.trace.Trace` by the one
 :class:`~.recorder.Recorder` (from what ``Rows.reset`` and ``Rows.step`` return, as
 :func:`~.episode.run_episode` records an env's) and measured by :mod:`.metrics`, so a
