@@ -115,6 +115,7 @@ class Physics:
         self.root = self._qpos[:, self._qadr : self._qadr + 7]
         self._warn = b.warning  # (n, mjNWARNING, 2): last info, count
         self._scratch = mujoco.MjData(model)
+        self._bound: dict[str, np.ndarray] = {}
         return self
 
     def _setup(self, model, n, qadr, act_ids, frame_skip, threads) -> None:
@@ -138,7 +139,10 @@ class Physics:
         the bound array, a writable view for state fields, read-only for derived ones)."""
         if self.datas is not None:
             return getattr(self.datas[row], name)
-        return self.batch.bind(name)[row]
+        bound = self._bound.get(name)
+        if bound is None:  # Batch.bind makes a new view of a state field at every call
+            bound = self._bound[name] = self.batch.bind(name)
+        return bound[row]
 
     def open(self, row: int) -> mujoco.MjData:
         """The row's whole ``MjData``: live-data: the row's own; batch: a copy (one scratch
