@@ -119,3 +119,16 @@ def test_live_data_contract() -> None:
     np.testing.assert_array_equal(d.qpos, many.physics.field(1, "qpos"))
     d.qpos[:] = 0.0  # a copy: the row is untouched
     assert many.physics.field(1, "qpos").any()
+
+
+def test_unsorted_subset_of_rows() -> None:
+    """A step of some rows, in any order (the batch wants sorted ids): as on live MjData."""
+    sc = WalkScenario("wd06")
+    live = Rows(sc, R, datas=[mujoco.MjData(Rows(sc, 1).model) for _ in range(R)])
+    rows = Rows(sc, R, threads=2)
+    rng = np.random.default_rng(3)
+    for r in (live, rows):
+        r.reset(np.arange(R), [np.random.default_rng(s) for s in range(R)])
+    for idx in ([2, 0], [1], [0, 2, 1], [2, 0]):
+        act = rng.uniform(-1, 1, (len(idx), rows.actuation.n))
+        _same([live.step(np.array(idx), act)], [rows.step(np.array(idx), act)])
