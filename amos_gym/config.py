@@ -14,10 +14,10 @@ from __future__ import annotations
 import copy
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any, Literal, TypeVar, Union, get_args, get_origin
+from typing import Annotated, Any, Literal, TypeVar, Union, get_args, get_origin
 
 import yaml
-from pydantic import BaseModel, ConfigDict, ValidationError
+from pydantic import AfterValidator, BaseModel, ConfigDict, ValidationError
 
 
 class ConfigError(ValueError):
@@ -221,3 +221,9 @@ def env_kwargs_for(ids: str | Sequence[str], kwargs: dict[str, Any]) -> dict[str
     for env_id in [ids] if isinstance(ids, str) else ids:
         check_env_kwargs(env_id, kwargs, rendering=False)
     return kwargs
+
+
+#: A registered env id (pydantic field type).
+EnvId = Annotated[str, AfterValidator(registered_ids)]
+#: ``sensor`` or a Table 1 pattern (pydantic field type).
+ControllerName = Annotated[str, AfterValidator(controller_name)]

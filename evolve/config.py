@@ -24,13 +24,20 @@ from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
 import yaml
-from pydantic import BeforeValidator, Field, ValidationInfo, field_validator, model_validator
+from pydantic import (
+    AfterValidator,
+    BeforeValidator,
+    Field,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
 
 from amos_gym.config import (
     ConfigError,
+    ControllerName,
     StrictModel,
     apply_overrides,
-    controller_name,
     env_kwargs_for,
     load_yaml,
     registered_ids,
@@ -90,25 +97,17 @@ def _ids(v: str | list[str]) -> list[str]:
 class TaskSection(StrictModel):
     """What a candidate is measured on (an ``amos_gym.rollout.Task`` per env id)."""
 
-    env_id: Names = Field(description="env id, or a list: one parameter set for every env")
+    env_id: Annotated[Names, AfterValidator(registered_ids)] = Field(
+        description="env id, or a list: one parameter set for every env"
+    )
     seconds: float = Field(10.0, strict=True, gt=0, description="episode length (s)")
-    controller: str = Field("forward", description="'sensor' or a Table 1 pattern")
+    controller: ControllerName = Field("forward", description="'sensor' or a Table 1 pattern")
     objective: Objective = Field(
         "forward_velocity", description="a metric name or {metric: weight} (rollout.metrics)"
     )
     env_kwargs: dict[str, Any] = Field(
         default_factory=dict, description="arguments of gym.make(env_id, ...)"
     )
-
-    @field_validator("env_id")
-    @classmethod
-    def _registered(cls, v: str | list[str]) -> str | list[str]:
-        return registered_ids(v)  # type: ignore[return-value]
-
-    @field_validator("controller")
-    @classmethod
-    def _controller(cls, v: str) -> str:
-        return controller_name(v)
 
     @field_validator("env_kwargs")
     @classmethod

@@ -42,11 +42,11 @@ from pydantic import Field, StrictFloat, StrictInt, field_validator
 from amos_gym.bench.contenders import KINDS
 from amos_gym.config import (
     ConfigError,
+    ControllerName,
+    EnvId,
     StrictModel,
-    controller_name,
     env_kwargs_for,
     load_yaml,
-    registered_ids,
     validate,
 )
 from amos_gym.config import dump as _dump
@@ -83,22 +83,12 @@ class TaskEvolve(StrictModel):
 class TaskSpec(StrictModel):
     """A benchmark task: an env, an episode length and the paper's controller for it."""
 
-    env_id: str
+    env_id: EnvId
     seconds: Positive = 10.0
-    controller: str = "forward"
+    controller: ControllerName = "forward"
     env_kwargs: dict[str, Any] = Field(default_factory=dict)
     evolve: TaskEvolve = Field(default_factory=TaskEvolve)
     paper: dict[str, Any] = Field(default_factory=dict)
-
-    @field_validator("env_id")
-    @classmethod
-    def _registered(cls, v: str) -> str:
-        return registered_ids(v)
-
-    @field_validator("controller")
-    @classmethod
-    def _controller(cls, v: str) -> str:
-        return controller_name(v)
 
     @field_validator("env_kwargs")
     @classmethod
