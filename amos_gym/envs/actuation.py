@@ -2,9 +2,10 @@
 
 One code path for every env and every row of a batch. An action row is one motor output in
 [-1, 1] per leg joint in the contract's motor order (``TR1, CR1, FR1, ...``; with
-``drive_tail`` also ``tail_yaw, tail_pitch``); it is clipped to [-1, 1] and mapped linearly onto
-the robot's walking range of each joint (``RobotSpec.activation_to_target``: -1 -> ``act_low``,
-+1 -> ``act_high``), the tail onto its control range. With ``servo_latency = L`` the servos
+``drive_backbone`` then ``BJ``, with ``drive_tail`` then ``tail_yaw, tail_pitch``); it is clipped
+to [-1, 1] and mapped linearly onto the robot's walking range of each joint
+(``RobotSpec.activation_to_target``: -1 -> ``act_low``, +1 -> ``act_high``), BJ and the tail onto
+their control ranges (0 -> the middle of the range). With ``servo_latency = L`` the servos
 receive the target of L control steps before (the start posture for the first L steps).
 """
 
@@ -15,20 +16,28 @@ import math
 import mujoco
 import numpy as np
 
-from amos_gym.envs.scene import TAIL, SceneIndex
+from amos_gym.envs.scene import BACKBONE, TAIL, SceneIndex
 
 
 class Actuation:
     """Checks action rows and maps them onto servo targets (see the module docstring)."""
 
-    def __init__(self, model: mujoco.MjModel, index: SceneIndex, drive_tail: bool) -> None:
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        index: SceneIndex,
+        drive_tail: bool,
+        drive_backbone: bool = False,
+    ) -> None:
         self.robot = robot = index.robot
-        self.names: tuple[str, ...] = tuple(robot.motor_names) + (TAIL if drive_tail else ())
+        #: actuators driven after the legs: BJ (``drive_backbone``), then the tail
+        extra = ((BACKBONE,) if drive_backbone else ()) + (TAIL if drive_tail else ())
+        self.names: tuple[str, ...] = tuple(robot.motor_names) + extra
         self.n = len(self.names)
-        self.tail = drive_tail
-        if drive_tail:  # the tail's own linear map, onto its control (else joint) range
+        self.extra = bool(extra)
+        if extra:  # their own linear map, onto each one's control (else joint) range
             lo, hi = [], []
-            for name in TAIL:
+            for name in extra:
                 aid = model.actuator(name).id
                 if model.actuator_ctrllimited[aid]:
                     a, b = model.actuator_ctrlrange[aid]
@@ -36,8 +45,8 @@ class Actuation:
                     a, b = model.jnt_range[model.actuator_trnid[aid, 0]]
                 lo.append(a)
                 hi.append(b)
-            self.tail_mid = 0.5 * (np.array(hi) + np.array(lo))
-            self.tail_half = 0.5 * (np.array(hi) - np.array(lo))
+            self.extra_mid = 0.5 * (np.array(hi) + np.array(lo))
+            self.extra_half = 0.5 * (np.array(hi) - np.array(lo))
 
     def check(self, actions: np.ndarray) -> np.ndarray:
         """Action rows (R, n) as float64; ValueError naming a wrong shape or NaN / inf entries."""
@@ -59,12 +68,12 @@ class Actuation:
 
     def targets(self, a: np.ndarray) -> np.ndarray:
         """Servo targets (R, n) in rad of checked action rows (clipped to [-1, 1] first): the
-        legs through ``RobotSpec.activation_to_target``, the tail through its own range."""
-        if not self.tail:
+        legs through ``RobotSpec.activation_to_target``, BJ and the tail through their ranges."""
+        if not self.extra:
             return self.robot.activation_to_target(a)
         nj = self.robot.n_joints
-        tail = np.clip(a[:, nj:], -1.0, 1.0) * self.tail_half + self.tail_mid
-        return np.concatenate([self.robot.activation_to_target(a[:, :nj]), tail], axis=1)
+        extra = np.clip(a[:, nj:], -1.0, 1.0) * self.extra_half + self.extra_mid
+        return np.concatenate([self.robot.activation_to_target(a[:, :nj]), extra], axis=1)
 
 
 class ServoDelay:

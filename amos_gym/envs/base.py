@@ -111,7 +111,7 @@ class AmosEnv(MujocoEnv, utils.EzPickle):
         return model, data
 
     def _set_action_space(self) -> Box:
-        n = self.robot.n_joints + (2 if self.scenario.drive_tail else 0)
+        n = self.rows.actuation.n
         self.action_space = Box(low=-1.0, high=1.0, shape=(n,), dtype=np.float32)
         return self.action_space
 

@@ -47,6 +47,7 @@ from amos_gym.envs.arguments import task_defaults
 from amos_gym.envs.physics import Physics
 from amos_gym.envs.randomize import Randomization, RowRandomizer
 from amos_gym.envs.scene import (
+    BACKBONE,
     SceneIndex,
     build_model,
     edit_physics,
@@ -100,6 +101,10 @@ class Scenario:
     compile of the scene (:func:`shared_model`, ``AmosEnv``) edits the spec through
     :meth:`scene_edit`: the task's :meth:`edit_spec`, then the variants.
 
+    ``drive_tail`` and ``drive_backbone`` add actions after the legs' (:mod:`.actuation`): the
+    backbone joint BJ (WD06 only; else ``ValueError``), then the tail; off, BJ and the tail are
+    held at their start angles.
+
     ``randomize`` (:mod:`.randomize`): the quantities each row draws at every reset, applied to
     the row's model values; it never compiles (None or ``{}``: the nominal model, untouched).
     """
@@ -115,6 +120,7 @@ class Scenario:
         sensor_noise: float = 0.0,
         servo_latency: int = 0,
         drive_tail: bool = False,
+        drive_backbone: bool = False,
         include_joint_angles: bool = True,
         include_foot_contacts: bool = True,
         include_ir: bool = True,
@@ -145,6 +151,12 @@ class Scenario:
         self.sensor_noise = float(sensor_noise)
         self.servo_latency = int(servo_latency)
         self.drive_tail = bool(drive_tail)
+        if drive_backbone and BACKBONE not in self.robot.extra_joints:
+            raise ValueError(
+                f"drive_backbone=True needs the backbone joint {BACKBONE}; robot "
+                f"{self.robot.name!r} has none"
+            )
+        self.drive_backbone = bool(drive_backbone)
         self.include: Mapping[str, bool] = MappingProxyType(
             {
                 "joint_angles": include_joint_angles,
@@ -305,13 +317,17 @@ class Rows:
         if datas is not None and len(datas) != self.n:
             raise ValueError(f"got {len(datas)} MjData for {self.n} rows")
         self.index = index = SceneIndex.build(
-            model, robot, scenario.drive_tail, scenario.obstacle_geoms(model)
+            model,
+            robot,
+            scenario.drive_tail,
+            scenario.obstacle_geoms(model),
+            drive_backbone=scenario.drive_backbone,
         )
         self.dt = float(model.opt.timestep) * scenario.frame_skip
         self.sensing = Sensing(
             model, index, scenario.include, scenario.obs_groups(), scenario.sensor_noise
         )
-        self.actuation = Actuation(model, index, scenario.drive_tail)
+        self.actuation = Actuation(model, index, scenario.drive_tail, scenario.drive_backbone)
         self.delay = ServoDelay(
             self.n, scenario.servo_latency, len(index.act_ids), scenario.randomize.max_latency()
         )

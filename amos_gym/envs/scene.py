@@ -27,6 +27,8 @@ from amos_gym.robots import RobotSpec, asset_path
 TRACK_CAMERA = "track"
 #: The tail's actuators (WD06), driven after the legs with ``drive_tail``.
 TAIL = ("tail_yaw", "tail_pitch")
+#: The backbone actuator (WD06), driven after the legs (before the tail) with ``drive_backbone``.
+BACKBONE = "BJ"
 
 _GEOM_OTHER, _GEOM_FOOT, _GEOM_BODY, _GEOM_OBSTACLE = 0, 1, 2, 3
 
@@ -247,14 +249,16 @@ class SceneIndex:
         robot: RobotSpec,
         drive_tail: bool = False,
         obstacle_geoms: Sequence[int] = (),
+        drive_backbone: bool = False,
     ) -> SceneIndex:
         m = model
         free = [j for j in range(m.njnt) if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE]
         root_jnt = free[0]
         root_body = int(m.jnt_bodyid[root_jnt])
         act = robot.actuator_ids(m)
-        if drive_tail:
-            act = np.r_[act, [m.actuator(name).id for name in TAIL]].astype(np.intp)
+        extra = ((BACKBONE,) if drive_backbone else ()) + (TAIL if drive_tail else ())
+        if extra:
+            act = np.r_[act, [m.actuator(name).id for name in extra]].astype(np.intp)
         # Geom classes: feet (bodies of the touch sites), the rest of the robot, obstacles.
         feet = {int(m.site_bodyid[m.sensor(f"contact_{leg.name}").objid[0]]) for leg in robot.legs}
         robot_geom = m.body_rootid[m.geom_bodyid] == root_body

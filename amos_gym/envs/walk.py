@@ -165,12 +165,13 @@ class AmosWalkEnv(AmosEnv):
     ## Action Space
     ``Box(-1, 1, (n,), float32)``: one motor-neuron output per leg joint, in the contract's motor
     order ``TR1, CR1, FR1, TR2, CR2, FR2, ..., TL1, CL1, FL1, ...`` (names in
-    ``env.unwrapped.action_names``); n = 18 (WD06) or 24 (WD08), plus ``tail_yaw, tail_pitch``
-    with ``drive_tail=True`` (WD06). Each output is mapped by the robot's
-    ``activation_to_target`` onto a joint target (rad) of a position servo; +1 is forward (TC),
-    elevation (CTr) and extension (FTi). Outputs are clipped to [-1, 1]. The backbone BJ is held
-    rigid at its start angle, the tail too unless driven. An action of the wrong shape or with a
-    NaN / inf raises ``ValueError`` saying which.
+    ``env.unwrapped.action_names``); n = 18 (WD06) or 24 (WD08), plus ``BJ`` with
+    ``drive_backbone=True`` and then ``tail_yaw, tail_pitch`` with ``drive_tail=True`` (WD06;
+    each mapped onto its control range, 0 -> its middle, +1 bends the front segment up). Each
+    leg output is mapped by the robot's ``activation_to_target`` onto a joint target (rad) of a
+    position servo; +1 is forward (TC), elevation (CTr) and extension (FTi). Outputs are clipped
+    to [-1, 1]. The backbone BJ is held rigid at its start angle unless driven, the tail too. An
+    action of the wrong shape or with a NaN / inf raises ``ValueError`` saying which.
 
     ## Observation Space
     A flat ``Box`` (float64) of the groups below, each optional through its flag;
@@ -255,6 +256,7 @@ class AmosWalkEnv(AmosEnv):
     | `sensor_noise`               | 0.0         | std of Gaussian noise on IR and UD             |
     | `servo_latency`              | 0           | control steps between an action and its effect |
     | `drive_tail`                 | False       | add `tail_yaw, tail_pitch` actions (WD06)      |
+    | `drive_backbone`             | False       | add the backbone `BJ` action (WD06)            |
     | `include_<group>`            | True        | each observation group (joint_angles, ...)     |
     | `terminate_when_upside_down` | True        | terminate when UD > 0.75                       |
     | `max_qvel`                   | 1000        | qvel norm above this counts as divergence      |

@@ -552,3 +552,33 @@ def test_the_env_maps_actions_by_the_robot() -> None:
     np.testing.assert_array_equal(u.activation_to_target(a), u.robot.activation_to_target(a))
     np.testing.assert_array_equal(u.robot.activation_to_target(np.zeros(24)), u.robot.act_mid)
     env.close()
+
+
+def test_drive_backbone_adds_bj_after_the_legs_and_bends_the_front_up() -> None:
+    """``drive_backbone=True``: BJ is the action after the legs (before the tail); 0 drives it to
+    the middle of its range, +1 lifts the front segment, -1 lowers it. WD08 has no BJ."""
+    env = gym.make("AmosWD06-v0", drive_backbone=True, drive_tail=True)
+    u = env.unwrapped
+    assert env.action_space.shape == (21,)
+    assert u.action_names[17:] == ("FL3", "BJ", "tail_yaw", "tail_pitch")
+    env.reset(seed=0)
+    lo, hi = u.model.jnt_range[u.model.joint("BJ").id]
+    bj = u.model.joint("BJ").qposadr[0]
+    front, trunk = u.model.body("front").id, u.model.body("trunk").id
+    pitch_up = {}
+    for value in (0.0, 1.0, -1.0):
+        a = np.zeros(21)
+        a[18] = value
+        for _ in range(25):
+            env.step(a)
+        r, t = (u.data.xmat[b].reshape(3, 3) for b in (front, trunk))
+        pitch_up[value] = (t.T @ r[:, 0])[2]  # the front's x-axis, up in the trunk frame
+        target = 0.5 * (lo + hi) + value * 0.5 * (hi - lo)
+        assert abs(u.data.qpos[bj] - target) < 0.05 * (hi - lo)
+    assert pitch_up[1.0] > 0.2 > abs(pitch_up[0.0]) and pitch_up[-1.0] < -0.2
+    env.close()
+    default = gym.make("AmosWD06-v0").unwrapped
+    assert "BJ" not in default.action_names and default.action_space.shape == (18,)
+    default.close()
+    with pytest.raises(ValueError, match="drive_backbone"):
+        gym.make("AmosWD08-v0", drive_backbone=True)
