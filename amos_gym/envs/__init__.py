@@ -9,6 +9,7 @@ id                          task (class)                                max step
 ``AmosWD06Obstacles-v0``    seeded obstacle arenas (``AmosObstaclesEnv``) 1500      60
 ``AmosWD06Escape-v0``       pursuer from behind (``AmosEscapeEnv``)     750         30
 ``AmosWD06Reflex-v0``       turned upside down (``AmosReflexEnv``)      500         20
+``AmosWD06Rough-v0``        seeded uneven ground (``AmosRoughEnv``)     1000        40
 ==========================  ==========================================  ==========  ========
 
 and the same with ``WD08``. Control runs at 25 Hz (dt = 0.04 s). ``gym.make_vec(id, num_envs=N)``
@@ -37,6 +38,11 @@ TASKS: dict[str, tuple[str, str, int]] = {
         "amos_gym.envs.reflex:AmosReflexEnv",
         "amos_gym.envs.vector:AmosReflexVectorEnv",
         500,
+    ),
+    "Rough": (
+        "amos_gym.envs.rough:AmosRoughEnv",
+        "amos_gym.envs.vector:AmosRoughVectorEnv",
+        1000,
     ),
 }
 ROBOTS: tuple[str, ...] = ("wd06", "wd08")

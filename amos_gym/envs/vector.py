@@ -36,6 +36,7 @@ from amos_gym.envs.escape import AmosEscapeEnv
 from amos_gym.envs.obstacles import AmosObstaclesEnv
 from amos_gym.envs.physics import default_threads
 from amos_gym.envs.reflex import AmosReflexEnv
+from amos_gym.envs.rough import AmosRoughEnv
 from amos_gym.envs.scene import TRACK_CAMERA
 from amos_gym.envs.walk import AmosWalkEnv
 
@@ -255,3 +256,7 @@ class AmosEscapeVectorEnv(AmosVectorEnv):
 
 class AmosReflexVectorEnv(AmosVectorEnv):
     env_class = AmosReflexEnv
+
+
+class AmosRoughVectorEnv(AmosVectorEnv):
+    env_class = AmosRoughEnv

@@ -41,7 +41,7 @@ def _rollout(env_id: str, seed: int, n: int = 200) -> tuple[np.ndarray, np.ndarr
 
 
 def test_ids_registered() -> None:
-    assert len(IDS) == 8
+    assert len(IDS) == 10
     for env_id in IDS:
         assert env_id in gym.registry
 

@@ -17,6 +17,7 @@ from amos_gym.envs.core import Rows
 from amos_gym.envs.escape import EscapeScenario
 from amos_gym.envs.obstacles import ObstaclesScenario
 from amos_gym.envs.reflex import ReflexScenario
+from amos_gym.envs.rough import RoughScenario
 from amos_gym.envs.walk import WalkScenario
 
 R = 3
@@ -58,6 +59,7 @@ SCENARIOS = {
     "reflex": lambda: ReflexScenario(
         "wd06", flip_time_range=(0.1, 0.2), hold_time_range=(0.1, 0.2)
     ),
+    "rough": lambda: RoughScenario("wd06", terrain="mixed"),
 }
 
 
