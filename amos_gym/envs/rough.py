@@ -61,6 +61,9 @@ class RoughState(TaskState):
 
     mocap_ids: np.ndarray  # mocap ids of the terrain pool (pool order)
     terrains: list[tr.Terrain | None]  # the row's terrain
+    first: np.ndarray  # (R,) int64: the first terrain box in the row's pool (its window)
+    lo: np.ndarray  # (R,) m: the window stays while lo < trunk x <= hi
+    hi: np.ndarray  # (R,)
     kind: np.ndarray  # (R,) str: the terrain's kind ("custom" for a placed grid)
     terrain_id: np.ndarray  # (R,) int64 (-1: a placed grid)
     height: np.ndarray  # (R,) m, the terrain's height (see terrain.Terrain)
@@ -118,6 +121,9 @@ class RoughScenario(Scenario):
         return RoughState(
             mocap_ids=tr.pool_mocap_ids(rows.model),
             terrains=[None] * n,
+            first=np.zeros(n, dtype=np.int64),
+            lo=np.full(n, -np.inf),
+            hi=np.full(n, np.inf),
             kind=np.full(n, "", dtype=f"<U{_KIND_WIDTH}"),
             terrain_id=np.full(n, -1, dtype=np.int64),
             height=np.zeros(n),
@@ -160,9 +166,7 @@ class RoughScenario(Scenario):
         state.terrain_id[row] = terrain.terrain_id
         state.height[row] = terrain.height
         state.angle[row] = terrain.angle
-        field = rows.physics.field
-        field(row, "mocap_pos")[state.mocap_ids] = terrain.pos
-        field(row, "mocap_quat")[state.mocap_ids] = terrain.quat
+        self._place_window(state, rows, row, 0.0, force=True)
         y, yaw = rng.uniform(-START_Y, START_Y), rng.uniform(-START_YAW, START_YAW)
         rows.index.set_yaw_xy(qpos, 0.0, float(y), float(yaw))
         qpos[rows.index.qadr + 2] += lift
@@ -171,6 +175,27 @@ class RoughScenario(Scenario):
         state.upside[row] = False
         state.newly_stuck[row] = 0.0
         state.stuck.reset_rows(np.array([row]), np.array([[0.0, y]]))
+
+    def _place_window(
+        self, state: RoughState, rows: Rows, row: int, x: float, force: bool = False
+    ) -> None:
+        """Move the row's pool to the window of a trunk at ``x`` (if it changed)."""
+        terrain = state.terrains[row]
+        assert terrain is not None
+        first = terrain.first(x)
+        state.lo[row], state.hi[row] = terrain.bounds(x)
+        if force or first != state.first[row]:
+            state.first[row] = first
+            pos, quat = terrain.window(first)
+            rows.physics.field(row, "mocap_pos")[state.mocap_ids] = pos
+            rows.physics.field(row, "mocap_quat")[state.mocap_ids] = quat
+
+    def pre_step(self, state: RoughState, rows: Rows, idx: np.ndarray) -> None:
+        x = rows.pose[idx, 0]
+        moved = (x <= state.lo[idx]) | (x > state.hi[idx])
+        if moved.any():
+            for row, xr in zip(idx[moved].tolist(), x[moved].tolist(), strict=True):
+                self._place_window(state, rows, row, xr)
 
     def info(self, state: RoughState, idx: np.ndarray) -> Info:
         return {
@@ -228,10 +253,11 @@ class AmosRoughEnv(AmosEnv):
     up and down, slopes, or one obstacle to climb (``amos_gym.envs.terrain`` describes each).
     The paper's forward gait (``LocomotionPolicy(robot, pattern="forward")``) walks 2.93 m
     (WD06) and 2.06 m (WD08) in the 40 s of an episode on flat ground, so the track covers an
-    episode. The terrain is a fixed pool of ``terrain.POOL_SIZE`` (180) mocap boxes of
-    0.1 x 0.1 x 0.3 m, each sunk to its cell's height (or tilted for a slope), so one compiled
-    model serves every terrain and every row of a batch holds its own (height fields would be
-    model data, shared by the batch).
+    episode. The terrain is made of boxes of 0.1 x 0.1 x 0.3 m, each sunk to its cell's
+    height (or tilted for a slope), shown by a fixed pool of ``terrain.POOL_SIZE`` (72) mocap
+    bodies in a window from 0.35 m behind the trunk to 0.7 m or more ahead that follows it; so
+    one compiled model serves every terrain and every row of a batch holds its own (height
+    fields would be model data, shared by the batch).
 
     Each episode's terrain is a pure function of its terrain id (``terrain.make_terrain``). At
     reset the id is drawn from the reset RNG inside the split's range (``SPLITS``): ids
@@ -330,7 +356,6 @@ class AmosRoughEnv(AmosEnv):
         state.terrains[0] = terrain
         state.kind[0], state.terrain_id[0] = terrain.kind, -1
         state.height[0], state.angle[0] = terrain.height, 0.0
-        self.data.mocap_pos[state.mocap_ids] = terrain.pos
-        self.data.mocap_quat[state.mocap_ids] = terrain.quat
+        self.scenario._place_window(state, self.rows, 0, self.robot_pose()[0], force=True)
         mujoco.mj_forward(self.model, self.data)
         return self.observe()

@@ -20,16 +20,24 @@ from amos_gym.envs.scene import resolve_xml
 from amos_gym.robots import get_robot
 
 
-def _ground(model: mujoco.MjModel, data: mujoco.MjData, x: np.ndarray, y: float) -> np.ndarray:
-    """Height (m) of the ground (floor and terrain, geom group 0) under the points (x, y)."""
+def _ground(env: gym.Env, x: np.ndarray, y: float) -> np.ndarray:
+    """Height (m) of the ground (floor and terrain, geom group 0) under the points (x, y), the
+    pool moved to the window of a trunk at each x."""
+    u = env.unwrapped
+    model, data, state = u.model, u.data, u.rows.state
+    terrain = state.terrains[0]
     group = np.array([1, 0, 0, 0, 0, 0], dtype=np.uint8)
     geom = np.zeros(1, dtype=np.int32)
-    return np.array(
-        [
-            1.0 - mujoco.mj_ray(model, data, [xi, y, 1.0], [0, 0, -1.0], group, 1, -1, geom)
-            for xi in x
-        ]
-    )
+    out, first = [], None
+    for xi in x.tolist():
+        if terrain.first(xi) != first:
+            first = terrain.first(xi)
+            data.mocap_pos[state.mocap_ids], data.mocap_quat[state.mocap_ids] = terrain.window(
+                first
+            )
+            mujoco.mj_forward(model, data)
+        out.append(1.0 - mujoco.mj_ray(model, data, [xi, y, 1.0], [0, 0, -1.0], group, 1, -1, geom))
+    return np.array(out)
 
 
 def _scene(kind: str, terrain_id: int, **kw):
@@ -111,6 +119,7 @@ def test_same_seed_same_terrain_and_trajectory() -> None:
 
 
 def test_a_row_alone_equals_it_in_a_batch_of_8_on_1_or_2_threads() -> None:
+    """Its terrain, its moving pool window and every number of its steps."""
     sc = RoughScenario("wd06", terrain="mixed", sensor_noise=0.02)
     act = np.random.default_rng(2).uniform(-1, 1, (40, 8, 18))
 
@@ -118,7 +127,11 @@ def test_a_row_alone_equals_it_in_a_batch_of_8_on_1_or_2_threads() -> None:
         rows = Rows(sc, n, threads=threads)
         seeds = [7, *range(20, 20 + n - 1)]
         out = [rows.reset(np.arange(n), [np.random.default_rng(s) for s in seeds])]
-        out += [rows.step(np.arange(n), act[t, :n]) for t in range(len(act))]
+        for t in range(len(act)):
+            for row in range(n):  # slide every trunk forward: the pools' windows move on
+                rows.physics.field(row, "qpos")[rows.index.qadr] += 0.03
+            out.append(rows.step(np.arange(n), act[t, :n]))
+        assert rows.state.first[0] > 0 or rows.state.terrains[0].n <= tr.POOL_SIZE
         rows.close()
         return [tuple(v[0] if not isinstance(v, dict) else {k: x[0] for k, x in v.items()}
                       for v in step) for step in out]  # fmt: skip
@@ -148,7 +161,7 @@ def test_pool_boxes_touch_only_the_robot_and_build_each_kind() -> None:
         d.qpos[u.rows.index.qadr + 2] += 1.0  # the robot out of the way
         mujoco.mj_forward(u.model, d)
         assert d.ncon == 0
-        ground = _ground(u.model, d, x, 0.05)
+        ground = _ground(env, x, 0.05)
         assert ground.min() > -1e-9
         if kind == "blocks":
             assert 0.6 * h < ground.max() <= h + 1e-9
@@ -162,6 +175,23 @@ def test_pool_boxes_touch_only_the_robot_and_build_each_kind() -> None:
         else:
             assert ground.max() == pytest.approx(0.4 * leg_length("wd06"))
         env.close()
+
+
+def test_the_pool_window_holds_every_box_near_the_trunk() -> None:
+    """Wherever the trunk is, the pool holds every box from 0.3 m behind it to 0.55 m ahead (the
+    rear feet, the front feet, the front IRs' reach), whatever the kind."""
+    for kind in tr.KINDS:
+        for tid in (1, 2):
+            t = tr.make_terrain(kind, tid, 0.03, 30.0)
+            for x in np.arange(-0.5, 3.5, 0.013):
+                first = t.first(x)
+                near = np.flatnonzero((t.x >= x - 0.3) & (t.x <= x + 0.55))
+                assert np.all((near >= first) & (near < first + tr.POOL_SIZE)), (kind, x)
+                lo, hi = t.bounds(x)
+                assert lo < x <= hi
+                assert t.first(np.nextafter(lo, np.inf)) == t.first(hi) == first
+            pos, _ = t.window(t.first(1.0))
+            assert pos.shape == (tr.POOL_SIZE, 3)
 
 
 def test_placed_grid_hole_under_a_foot_and_start_lift() -> None:
