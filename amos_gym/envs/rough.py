@@ -166,7 +166,7 @@ class RoughScenario(Scenario):
         state.terrain_id[row] = terrain.terrain_id
         state.height[row] = terrain.height
         state.angle[row] = terrain.angle
-        self._place_window(state, rows, row, 0.0, force=True)
+        self.place_window(state, rows, row, 0.0, force=True)
         y, yaw = rng.uniform(-START_Y, START_Y), rng.uniform(-START_YAW, START_YAW)
         rows.index.set_yaw_xy(qpos, 0.0, float(y), float(yaw))
         qpos[rows.index.qadr + 2] += lift
@@ -176,7 +176,7 @@ class RoughScenario(Scenario):
         state.newly_stuck[row] = 0.0
         state.stuck.reset_rows(np.array([row]), np.array([[0.0, y]]))
 
-    def _place_window(
+    def place_window(
         self, state: RoughState, rows: Rows, row: int, x: float, force: bool = False
     ) -> None:
         """Move the row's pool to the window of a trunk at ``x`` (if it changed)."""
@@ -195,7 +195,7 @@ class RoughScenario(Scenario):
         moved = (x <= state.lo[idx]) | (x > state.hi[idx])
         if moved.any():
             for row, xr in zip(idx[moved].tolist(), x[moved].tolist(), strict=True):
-                self._place_window(state, rows, row, xr)
+                self.place_window(state, rows, row, xr)
 
     def info(self, state: RoughState, idx: np.ndarray) -> Info:
         return {
@@ -356,6 +356,6 @@ class AmosRoughEnv(AmosEnv):
         state.terrains[0] = terrain
         state.kind[0], state.terrain_id[0] = terrain.kind, -1
         state.height[0], state.angle[0] = terrain.height, 0.0
-        self.scenario._place_window(state, self.rows, 0, self.robot_pose()[0], force=True)
+        self.scenario.place_window(state, self.rows, 0, self.robot_pose()[0], force=True)
         mujoco.mj_forward(self.model, self.data)
         return self.observe()
