@@ -272,7 +272,9 @@ class AmosRoughEnv(AmosEnv):
 
     The leg length, the unit of ``obstacle_height``, is the femur (CTr joint to FTi joint) plus
     the tibia (FTi joint to the bottom of the foot sphere): 0.148 m (WD06), 0.121 m (WD08)
-    (``leg_length``).
+    (``leg_length``). The paper's forward gait of WD06 lifts its feet 1.1 to 2.1 cm and climbs
+    an obstacle of 0.12 leg lengths (1.8 cm; seeds 0-2), not one of 0.14
+    (``benchmarks/bench_terrain.py`` surveys every kind); the default 0.5 is for learners.
 
     ## Action Space
     As in ``AmosWalkEnv``: one motor-neuron output in [-1, 1] per leg joint in the motor order
