@@ -10,6 +10,7 @@ from amos_gym.neural.params import ParameterSet
 SOURCES = {
     "paper": "stated in the paper's text",
     "lineage": "the AMOSII code line that descends from the paper",
+    "derived": "computed from lineage numbers (e.g. rescaled from AMOS II's 10 Hz to 25 Hz)",
     "trained": "computed by this project (see the note)",
     "chosen": "this project's choice; the note gives the reason",
 }

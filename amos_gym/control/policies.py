@@ -7,6 +7,13 @@ shape (n_envs, obs_dim): one network row per env, rows reset where ``episode_sta
 and with ``stable_baselines3.common.evaluation.evaluate_policy``.
 
 The action is the motor-neuron output vector itself (the envs map it onto joint targets).
+
+``reflexes=`` (False by default; True or a preset of
+:data:`amos_gym.neural.network.REFLEX_PRESETS`) turns on the leg reflexes and/or the backbone
+control: the policy then reads the ``foot_contacts`` group (and, with the backbone, the front
+IR of the ``ir`` group) of the observation, located by ``observation_structure``. With the
+backbone (``"backbone"``, ``"all"``; AMOS-WD06 only) the action has one more entry, ``BJ``,
+after the leg motors: make the env with ``drive_backbone=True``.
 """
 
 from __future__ import annotations
@@ -19,6 +26,7 @@ import numpy as np
 from amos_gym.contract import SENSOR_NAMES
 from amos_gym.neural import LocomotionController, Network, ParameterSet, SensorDrivenController
 from amos_gym.neural.best import best_params, is_best_file, load_best
+from amos_gym.neural.network import ReflexesArg, reflex_parts
 from amos_gym.robots import RobotSpec, get_robot
 
 ParamsArg = ParameterSet | str | Path | Mapping[str, float] | None
@@ -70,8 +78,17 @@ class _Policy:
 
     controller: LocomotionController | SensorDrivenController
 
-    def __init__(self, robot: str, params: ParamsArg | np.ndarray, network: NetworkArg) -> None:
+    def __init__(
+        self,
+        robot: str,
+        params: ParamsArg | np.ndarray,
+        network: NetworkArg,
+        reflexes: ReflexesArg = False,
+        structure: Mapping[str, slice] | None = None,
+    ) -> None:
         self.robot = get_robot(robot)
+        self.reflexes = reflexes
+        self._reflex_obs(reflex_parts(reflexes), structure)
         source = None  # the best.json whose network this policy runs
         if isinstance(params, np.ndarray):
             if params.ndim != 2:
@@ -106,6 +123,37 @@ class _Policy:
                 "SensorDrivenPolicy.from_best(path)"
             ) from None
 
+    def _reflex_obs(self, parts: tuple[str, ...], structure: Mapping[str, slice] | None) -> None:
+        """The observation columns of the foot contacts and the front IR the reflexes read."""
+        self._contacts = self._front_ir = None
+        if not parts:
+            return
+        spec = self.robot
+        structure = dict(structure or default_observation_structure(spec))
+        need = ("foot_contacts", "ir") if "backbone" in parts else ("foot_contacts",)
+        for k in need:
+            if k not in structure:
+                raise ValueError(
+                    f"reflexes={self.reflexes!r} read the observation group {k!r}, which this "
+                    f"observation lacks (groups: {sorted(structure)})"
+                )
+        fc = structure["foot_contacts"]
+        if fc.stop - fc.start != spec.n_legs:
+            raise ValueError(f"the 'foot_contacts' group must have {spec.n_legs} entries")
+        self._contacts = np.arange(fc.start, fc.stop)
+        if "backbone" in parts:
+            ir = structure["ir"]
+            self._front_ir = np.array([ir.start + spec.ir_names.index(n) for n in ("FR", "FL")])
+
+    def reflex_inputs(self, obs2: np.ndarray) -> dict[str, np.ndarray]:
+        """The controller's reflex inputs from observation rows (empty with reflexes off)."""
+        out = {}
+        if self._contacts is not None:
+            out["contacts"] = np.clip(obs2[:, self._contacts], 0.0, 1.0)
+        if self._front_ir is not None:
+            out["front_ir"] = np.clip(obs2[:, self._front_ir], 0.0, 1.0)
+        return out
+
     @classmethod
     def from_best(cls, path: str | Path, **kwargs):
         """The policy of an evolution run's ``best.json``: its parameters and, when the
@@ -120,7 +168,10 @@ class _Policy:
                 f"this policy holds one controller per env for {self._fixed} envs; got {batch}"
             )
         params = self._rows if self._rows is not None else self.params
-        return {"params": params, "batch": batch, "network": self.network}
+        args = {"params": params, "batch": batch, "network": self.network}
+        if self.reflexes:
+            args["reflexes"] = self.reflexes
+        return args
 
     def _make(self, batch: int) -> LocomotionController | SensorDrivenController:
         raise NotImplementedError
@@ -168,7 +219,10 @@ class _Policy:
 
 
 class LocomotionPolicy(_Policy):
-    """Fixed inputs I1..I5 or a Table 1 pattern, at a fixed CPG modulation (o_NP2)."""
+    """Fixed inputs I1..I5 or a Table 1 pattern, at a fixed CPG modulation (o_NP2).
+
+    With ``reflexes`` it reads the foot contacts (and the front IR) from the observation, at
+    ``observation_structure`` (default: the leading groups of an env with default flags)."""
 
     def __init__(
         self,
@@ -178,13 +232,15 @@ class LocomotionPolicy(_Policy):
         params: ParamsArg | np.ndarray = None,
         modulation: float = 0.0,
         network: NetworkArg = None,
+        reflexes: ReflexesArg = False,
+        observation_structure: Mapping[str, slice] | None = None,
     ) -> None:
         if (pattern is None) == (inputs is None):
             raise ValueError("give exactly one of pattern= or inputs=")
         self.pattern = pattern
         self.inputs = None if inputs is None else np.asarray(inputs, dtype=float)
         self.modulation = float(modulation)
-        super().__init__(robot, params, network)
+        super().__init__(robot, params, network, reflexes, observation_structure)
 
     def _make(self, batch: int) -> LocomotionController:
         c = LocomotionController(self.robot.n_legs, pattern=None, **self._controller_args(batch))
@@ -204,13 +260,16 @@ class LocomotionPolicy(_Policy):
         self.controller.set_inputs(self.inputs)
 
     def _act(self, obs2: np.ndarray) -> np.ndarray:
+        if self.reflexes:
+            return self.controller.step(**self.reflex_inputs(obs2))
         return self.controller.step()
 
 
 class SensorDrivenPolicy(_Policy):
     """NP1..NP4 read the env's IR and UD observations and drive the locomotion network
-    (Fig. 28). ``observation_structure`` locates the ``ir`` and ``ud`` groups; by default the
-    leading groups of an env built with default flags (see :meth:`from_env`)."""
+    (Fig. 28). ``observation_structure`` locates the ``ir`` and ``ud`` groups (and, with
+    ``reflexes``, ``foot_contacts``); by default the leading groups of an env built with default
+    flags (see :meth:`from_env`)."""
 
     def __init__(
         self,
@@ -218,6 +277,7 @@ class SensorDrivenPolicy(_Policy):
         params: ParamsArg | np.ndarray = None,
         observation_structure: Mapping[str, slice] | None = None,
         network: NetworkArg = None,
+        reflexes: ReflexesArg = False,
     ) -> None:
         spec = get_robot(robot)
         structure = dict(observation_structure or default_observation_structure(spec))
@@ -229,18 +289,26 @@ class SensorDrivenPolicy(_Policy):
         idx["UD"] = structure["ud"].start
         self._sensor_idx = np.array([idx[n] for n in SENSOR_NAMES])
         self.observation_structure = structure
-        super().__init__(robot, params, network)
+        super().__init__(robot, params, network, reflexes, structure)
 
     @classmethod
     def from_env(
-        cls, env, params: ParamsArg | np.ndarray = None, network: NetworkArg = None
+        cls,
+        env,
+        params: ParamsArg | np.ndarray = None,
+        network: NetworkArg = None,
+        reflexes: ReflexesArg = False,
     ) -> SensorDrivenPolicy:
         """The policy for ``env`` (a single env or a vector env): its robot and observation
         layout."""
         u = env.unwrapped
         robot = u.robot.name if hasattr(u, "robot") else u.rows.robot.name
         return cls(
-            robot, params=params, observation_structure=u.observation_structure, network=network
+            robot,
+            params=params,
+            observation_structure=u.observation_structure,
+            network=network,
+            reflexes=reflexes,
         )
 
     def _make(self, batch: int) -> SensorDrivenController:
@@ -251,4 +319,6 @@ class SensorDrivenPolicy(_Policy):
         return np.clip(obs2[:, self._sensor_idx], 0.0, 1.0)
 
     def _act(self, obs2: np.ndarray) -> np.ndarray:
+        if self.reflexes:
+            return self.controller.step(self.sensors(obs2), **self.reflex_inputs(obs2))
         return self.controller.step(self.sensors(obs2))

@@ -13,10 +13,12 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from amos_gym.contract import SENSOR_NAMES, leg_layout
+from amos_gym.neural.backbone import FRONT_IR
 from amos_gym.neural.graph import CompiledNetwork, Network, topology_difference
-from amos_gym.neural.network import MODULATOR, build_network
+from amos_gym.neural.network import MODULATOR, ReflexesArg, build_network, reflex_parts
 from amos_gym.neural.params import ParameterSet
 from amos_gym.neural.patterns import INPUT_NAMES, check_inputs, pattern_inputs
+from amos_gym.neural.reflexes import contact_units
 from amos_gym.neural.runner import NetworkRunner
 
 _MIN, _MAX = np.minimum.reduce, np.maximum.reduce
@@ -196,6 +198,74 @@ class _NetworkController:
         return o.copy() if isinstance(self._out, slice) else o
 
 
+def _unit_rows(x: np.ndarray, batch: int, names: Sequence[str], what: str) -> np.ndarray:
+    """A (width,) or (batch, width) array of readings in [0, 1] as (batch, width) floats;
+    ValueError for a wrong shape, NaN / inf or a value outside [0, 1] (naming the units)."""
+    width = len(names)
+    a = np.asarray(x, dtype=float)
+    if a.shape == (width,):
+        a = np.broadcast_to(a, (batch, width))
+    if a.shape != (batch, width):
+        raise ValueError(
+            f"{what} must have shape ({width},) or ({batch}, {width}) in the order "
+            f"{tuple(names)}, got {np.shape(x)}"
+        )
+    if not np.all(np.isfinite(a)):
+        bad = [names[j] for j in np.unique(np.argwhere(~np.isfinite(a))[:, 1])]
+        raise ValueError(f"{what} contain NaN or inf: {bad}")
+    if np.any((a < 0.0) | (a > 1.0)):
+        bad = [names[j] for j in np.unique(np.argwhere((a < 0.0) | (a > 1.0))[:, 1])]
+        raise ValueError(f"{what} must lie in [0, 1]: {bad}")
+    return a
+
+
+class _ReflexInputs:
+    """The extra input units of a network with reflexes, fed each step from outside: the foot
+    contacts ``FC.<leg>`` (leg reflexes, backbone) and, in the locomotion network, the front
+    IR ``IR_FR``, ``IR_FL`` (backbone). Each is held until the next one is given; a step
+    before the first raises."""
+
+    def __init__(self, net: CompiledNetwork, legs: int, parts: tuple[str, ...], ir: bool) -> None:
+        self.contacts = contact_units(legs) if parts else ()
+        self.front_ir = FRONT_IR if ir and "backbone" in parts else ()
+        ix = net.index
+        self._fc = np.array([ix[n] for n in self.contacts if n in ix], dtype=np.intp)
+        self._fc_k = np.array([k for k, n in enumerate(self.contacts) if n in ix], dtype=np.intp)
+        self._ir = np.array([ix[n] for n in self.front_ir if n in ix], dtype=np.intp)
+        self._ir_k = np.array([k for k, n in enumerate(self.front_ir) if n in ix], dtype=np.intp)
+        self.have_contacts = not self.contacts
+        self.have_ir = not self.front_ir
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return (*self.contacts, *self.front_ir)
+
+    def set(self, u: np.ndarray, contacts: np.ndarray | None, front_ir: np.ndarray | None) -> None:
+        batch = u.shape[0]
+        if contacts is not None:
+            if not self.contacts:
+                raise ValueError("contacts= needs a network with reflexes (reflexes=...)")
+            c = _unit_rows(contacts, batch, self.contacts, "foot contacts")
+            u[:, self._fc] = c[:, self._fc_k]
+            self.have_contacts = True
+        if front_ir is not None:
+            if not self.front_ir:
+                raise ValueError("front_ir= needs a locomotion network with the backbone control")
+            r = _unit_rows(front_ir, batch, self.front_ir, "front IR readings")
+            u[:, self._ir] = r[:, self._ir_k]
+            self.have_ir = True
+        if not self.have_contacts:
+            raise ValueError(
+                f"the reflexes need the foot contacts: step(..., contacts=(batch, "
+                f"{len(self.contacts)})), touch force / robot weight per leg, in [0, 1]"
+            )
+        if not self.have_ir:
+            raise ValueError(
+                "the backbone control needs the front IR readings: step(..., front_ir=(batch, "
+                "2)), IR_FR and IR_FL in [0, 1]"
+            )
+
+
 class LocomotionController(_NetworkController):
     """The modular neural locomotion control (paper Sect. 3, Figs. 4, 26, 27).
 
@@ -204,6 +274,12 @@ class LocomotionController(_NetworkController):
     Patterns and inputs may be given per individual. ``network`` runs an edited copy of
     ``build_network(legs)`` (structure evolution), or one such network per row; it must keep
     the motor neurons. Input units that an edit removed are skipped (nothing reads them).
+
+    ``reflexes`` (False, True or a preset of :data:`~amos_gym.neural.network.REFLEX_PRESETS`)
+    adds the leg reflexes and/or the backbone control; :meth:`step` then takes the foot
+    contacts (``contacts=``, (batch, n_legs), touch force / robot weight in [0, 1]) and, with
+    the backbone, the front IR readings (``front_ir=``, (batch, 2): IR_FR, IR_FL), and the
+    outputs end with ``"BJ"``. With reflexes off (the default) nothing changes.
     """
 
     def __init__(
@@ -213,15 +289,22 @@ class LocomotionController(_NetworkController):
         batch: int = 1,
         pattern: str | Sequence[str] | None = "forward",
         network: Network | Sequence[Network] | None = None,
+        reflexes: ReflexesArg = False,
     ) -> None:
         leg_layout(legs)  # validates the leg count
-        net, motors = build_network(legs, sensor_driven=False)
+        parts = reflex_parts(reflexes)
+        net, motors = build_network(legs, sensor_driven=False, reflexes=reflexes)
         super().__init__(net if network is None else network, motors, params, batch)
         self.legs = legs
+        self.reflexes = parts
         self._u = np.zeros((self.batch, self.compiled.n_inputs))
         self._inputs = np.zeros((self.batch, len(INPUT_NAMES)))
         self._modulation = np.zeros(self.batch)
-        cols = _input_columns(self.compiled, (*INPUT_NAMES, MODULATOR), "LocomotionController")
+        self._reflex = _ReflexInputs(self.compiled, legs, parts, ir=True)
+        cols = _input_columns(
+            self.compiled, (*INPUT_NAMES, MODULATOR, *self._reflex.names), "LocomotionController"
+        )
+        cols = cols[: len(INPUT_NAMES) + 1]
         have = [(k, c) for k, c in enumerate(cols[:-1]) if c is not None]
         self._in_k = np.array([k for k, _ in have], dtype=np.intp)  # I1..I5 columns present
         self._in = np.array([c for _, c in have], dtype=np.intp)  # and their input units
@@ -261,14 +344,21 @@ class LocomotionController(_NetworkController):
         *,
         pattern: str | Sequence[str] | None = None,
         modulation: float | np.ndarray | None = None,
+        contacts: np.ndarray | None = None,
+        front_ir: np.ndarray | None = None,
     ) -> np.ndarray:
-        """One control step (1 / CONTROL_HZ); returns the motor outputs (batch, n_motors)."""
+        """One control step (1 / CONTROL_HZ); returns the motor outputs (batch, n_motors).
+
+        With reflexes: ``contacts`` (batch, n_legs) and, with the backbone, ``front_ir``
+        (batch, 2), each held until the next is given (see the class docstring)."""
         if pattern is not None:
             self.set_pattern(pattern)
         if inputs is not None:
             self.set_inputs(inputs)
         if modulation is not None:
             self.set_modulation(modulation)
+        if self.reflexes or contacts is not None or front_ir is not None:
+            self._reflex.set(self._u, contacts, front_ir)
         return self._step(self._u)
 
 
@@ -310,6 +400,11 @@ class SensorDrivenController(_NetworkController):
     (batch, 8) in the order of ``SENSOR_NAMES``, or a mapping from those names to values.
     ``network`` runs an edited copy of ``build_network(legs, sensor_driven=True)``, or one
     such network per row; sensor units that an edit removed are skipped.
+
+    ``reflexes`` (False, True or a preset of :data:`~amos_gym.neural.network.REFLEX_PRESETS`)
+    adds the leg reflexes and/or the backbone control (which reads IR_FR, IR_FL from the
+    sensors); :meth:`step` then also takes ``contacts`` (batch, n_legs), touch force / robot
+    weight in [0, 1], and with the backbone the outputs end with ``"BJ"``.
     """
 
     sensor_names = SENSOR_NAMES
@@ -320,17 +415,24 @@ class SensorDrivenController(_NetworkController):
         params: ParamsLike = None,
         batch: int = 1,
         network: Network | Sequence[Network] | None = None,
+        reflexes: ReflexesArg = False,
     ) -> None:
         leg_layout(legs)
-        net, motors = build_network(legs, sensor_driven=True)
+        parts = reflex_parts(reflexes)
+        net, motors = build_network(legs, sensor_driven=True, reflexes=reflexes)
         super().__init__(net if network is None else network, motors, params, batch)
         self.legs = legs
-        cols = _input_columns(self.compiled, SENSOR_NAMES, "SensorDrivenController")
+        self.reflexes = parts
+        self._reflex = _ReflexInputs(self.compiled, legs, parts, ir=False)
+        names = (*SENSOR_NAMES, *self._reflex.names)
+        cols = _input_columns(self.compiled, names, "SensorDrivenController")[: len(SENSOR_NAMES)]
         self._u = np.zeros((self.batch, self.compiled.n_inputs))
         self._in = np.array([c for c in cols if c is not None], dtype=np.intp)
         self._sel = np.array([k for k, c in enumerate(cols) if c is not None], dtype=np.intp)
         # the usual case: the sensor vector is the input block itself
-        self._direct = np.array_equal(self._in, np.arange(len(SENSOR_NAMES)))
+        self._direct = self.compiled.n_inputs == len(SENSOR_NAMES) and np.array_equal(
+            self._in, np.arange(len(SENSOR_NAMES))
+        )
 
     def _sensor_array(self, sensors: np.ndarray | Mapping[str, float | np.ndarray]) -> np.ndarray:
         if isinstance(sensors, Mapping):
@@ -364,12 +466,18 @@ class SensorDrivenController(_NetworkController):
             raise ValueError(f"sensor readings must lie in [0, 1]: {bad}")
         return x
 
-    def step(self, sensors: np.ndarray | Mapping[str, float | np.ndarray]) -> np.ndarray:
-        """One control step (1 / CONTROL_HZ) from the sensor readings; returns
-        (batch, n_motors)."""
+    def step(
+        self,
+        sensors: np.ndarray | Mapping[str, float | np.ndarray],
+        contacts: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """One control step (1 / CONTROL_HZ) from the sensor readings (and, with reflexes, the
+        foot contacts, held until the next are given); returns (batch, n_motors)."""
         x = self._sensor_array(sensors)
-        if self._direct:
+        if self._direct and contacts is None:
             return self._step(x)
+        if self.reflexes or contacts is not None:
+            self._reflex.set(self._u, contacts, None)
         self._u[:, self._in] = x[:, self._sel]
         return self._step(self._u)
 

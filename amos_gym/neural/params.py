@@ -148,8 +148,107 @@ def default_parameters() -> tuple[Parameter, ...]:
         _p("np4.w_self", 5.4, 2.0, 8.0, "paper", "self-connection"),
         _p("np4.w_mutual", -3.55, -6.0, 0.0, "paper", "mutual inhibition"),
         _p("np4.bias", 0.0, -2.0, 1.0, "paper", "bias (0 in the paper; see docs)"),
+        *_reflex_table(),
+        *_bjc_table(),
     ]  # fmt: skip
     return tuple(table)
+
+
+# The leg reflexes and the backbone-joint control (AMOS II; neural/reflexes.py, backbone.py).
+# Only networks built with reflexes use them. [W] = Goldschmidt's AONC code, [M] = the reactive
+# BJC code, as cited in shared/reference/amos2_reflexes.md (file:line). Steps there are at
+# 10 Hz: an increment k per step becomes k * 10/25, a leak l becomes l ** (10/25), and the
+# increment into a leaky unit k (1 - l') / (1 - l) (same time constant and fixed point).
+_R = 10 / 25  # AMOS II sim steps per step of this project's 25 Hz control
+
+
+def _reflex_table() -> list[Parameter]:
+    elev_leak = 0.5**_R
+    return [
+        _p("reflex.contact_on", 0.05, 0.0, 0.5, "lineage",
+           "foot on ground above this share of the half-stance load (weight / (n_legs / 2)), "
+           "as rollout.metrics.CONTACT_ON: [W] NPL:135-147 binarises m = 1 - 2 raw at 0.9, "
+           "i.e. contact above 0.05 of the normalised contact"),
+        _p("reflex.fs_in", 5.0, 1.0, 10.0, "lineage",
+           "binarised contact m -> foot signal fs = tanh(5 m + 2 fs) ([W] NPL:135-147); fs "
+           "follows m within a step at either rate, so no rescaling"),
+        _p("reflex.fs_self", 2.0, 0.0, 4.0, "lineage", "fs self-connection ([W] NPL:135-147)"),
+        _p("reflex.stance_gain", 30.0, 5.0, 100.0, "chosen",
+           "steepness of the stance detectors sigmoid(-gain s H14 + bias) (and on H14 delayed "
+           "3 steps): near 0 / 1 outside +-0.1 around the threshold"),
+        _p("reflex.stance_bias", 30.0 * (math.atanh(-0.7) + 0.5) / 5.0, -10.0, 10.0, "derived",
+           "stance when s H14 < bias / gain = -0.073: the reference's stance test m_CTr < -0.7 "
+           "([W] NLC:364-375) through the default CTr neuron tanh(5 s H14 - 0.5)"),
+        _p("reflex.search_rate", 1.0 * _R, 0.0, 2.0, "derived",
+           "searching reflex: A += rate (fs + 1) per stance step (from 3 steps into it: the "
+           "foot signal's lag), reset at swing "
+           "([W] forwardmodel.cpp:109,118,137: A += |e| per 10 Hz step, times 10/25)"),
+        _p("reflex.search_ctr", 0.7, 0.0, 2.0, "chosen",
+           "A -> CTr, times -115/110 (front, middle) or -115/150 (hind) and 0.5 on the front "
+           "legs ([W] motormapping.cpp:139-156, NLC:469-475). The reference shifts the joint "
+           "range by k A degrees: an unloaded middle foot ends a stance about 17 of 30 degrees "
+           "lower. Here the motor neurons are tanh units held near -1 in stance (FTi at a "
+           "pre-activation of about -5.5 in forward walking, I2 = 1), so the gain is chosen "
+           "that a middle foot without ground for a whole stance (A about 8) brings FTi to "
+           "about the middle of its range; the reference's 2/30 per degree (0.067) would need "
+           "seconds"),
+        _p("reflex.search_fti", 0.7, 0.0, 2.0, "chosen",
+           "A -> FTi (toward extension), times 1 and 0.5 on the front legs (k_FTi = 1, "
+           "[W] motormapping.cpp:139-156); as search_ctr"),
+        _p("reflex.swing_gain", 60.0, 5.0, 200.0, "chosen",
+           "steepness of the swing detector sigmoid(gain s H14' + bias) of the elevation reflex "
+           "(H14' = H14 delayed 3 steps, the lag of the foot signal)"),
+        _p("reflex.swing_bias", -24.0, -60.0, 0.0, "chosen",
+           "swing when s H14' > -bias / gain = 0.4: the raised middle of the swing (the CTr "
+           "drive stays near 0.45 there for about 8 steps), which opens after the foot signal "
+           "has seen the lift-off and closes 5 steps before the CTr neuron lowers the foot; "
+           "stands for the reference's 'TC pre-motor rising' ([W] NLC:491-504)"),
+        _p("reflex.elev_in", 1.0, 0.0, 2.0, "lineage",
+           "elevation trace y = x + 0.5 y: x (a foot contact in swing) weight ([W] NPL:173-187)"),
+        _p("reflex.elev_leak", elev_leak, 0.0, 0.95, "derived",
+           "elevation trace leak: 0.5 per 10 Hz step ([W] NPL:173-187) ** (10/25); held about "
+           "11 steps (0.43 s) after the trigger ends, as the reference's ~4 steps at 10 Hz"),
+        _p("reflex.elev_gain", 200.0, 20.0, 400.0, "chosen",
+           "steepness of the elevation output sigmoid(gain y + bias) (a step in the reference)"),
+        _p("reflex.elev_bias", -10.0, -40.0, 0.0, "derived",
+           "elevation on while y > -bias / gain = 0.05 ([W] NPL:173-187), with elev_gain 200 "
+           "(about 5e-5 at rest)"),
+        _p("reflex.elev_ctr", 5.0, 0.0, 10.0, "chosen",
+           "elevation -> CTr: the reference sets CTr := 1 ([W] motormapping.cpp:181-196); 5 "
+           "drives the CTr neuron (pre-activation in about [-3, 2.5]) to nearly +1 from any phase"),
+        _p("reflex.elev_fti", 6.0, 0.0, 10.0, "chosen",
+           "elevation -> FTi: the reference sets FTi := 0.7 (extended, [W] NLC:495-500); 6 "
+           "brings the FTi neuron from its forward-walking level (-5.5 +- 1, I2 = 1) to about "
+           "+0.5"),
+        _p("reflex.elev_tc", -1.5, -5.0, 0.0, "chosen",
+           "elevation -> TC (back): the reference's TC -= 0.8 ([W] NLC:495-500); -1.5 moves a "
+           "protracting TC neuron (about 0.9) back by about 0.8"),
+    ]  # fmt: skip
+
+
+def _bjc_table() -> list[Parameter]:
+    leak = 0.95**_R
+    return [
+        _p("bjc.ir_leak", 0.9**_R, 0.0, 0.99, "derived",
+           "N0 = leak N0 + (1 - leak) rho mean(IR_FR, IR_FL): the front-IR stand-in for [M]'s "
+           "US preprocessing z = 0.1 rho p + 0.9 z ([M] NPL:296-456), 0.9 ** (10/25)"),
+        _p("bjc.rho", 2.0, 0.0, 5.0, "lineage",
+           "N0's steady-state gain on the mean front IR: [M]'s fixed rho = 2.0 ([M] NPL:296-456)"),
+        _p("bjc.w_n0", -10.0, -20.0, 0.0, "lineage",
+           "N0 -> N1, N2, N3 ([W] BackboneJointControl.cpp:20-56)"),
+        _p("bjc.w_n1", -10.0, -20.0, 0.0, "lineage",
+           "N1 -> N2, N3 ([W] BackboneJointControl.cpp:20-56)"),
+        _p("bjc.b_23", 0.8, 0.0, 2.0, "lineage",
+           "N2, N3 bias ([W] BackboneJointControl.cpp:20-56)"),
+        _p("bjc.leak", leak, 0.5, 0.999, "derived",
+           "N4, N5 self-connection: 0.95 per 10 Hz step ([W] BackboneJointControl.cpp:20-56) "
+           "** (10/25)"),
+        _p("bjc.w_in", 0.05 * (1.0 - leak) / 0.05, 0.0, 0.2, "derived",
+           "N1, N2, N3 -> N4 (-, +, -) and N4 -> N5: 0.05 ([W] BackboneJointControl.cpp:20-56) "
+           "times (1 - leak') / (1 - 0.95), the same time constant and fixed point at 25 Hz"),
+        _p("bjc.w_out", 1.0, 0.0, 3.0, "lineage",
+           "N0, N5 -> BJ: N6 = o0 + o5 ([W] NLC:306,602), through tanh to bound BJ in [-1, 1]"),
+    ]  # fmt: skip
 
 
 class ParameterSet:

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from amos_gym.cli import main
-from amos_gym.commands.params import parameter_table
+from amos_gym.commands.params import SOURCES, parameter_table
 from amos_gym.neural import ParameterSet
 from tests import REPO
 
@@ -18,7 +18,7 @@ def test_parameter_doc_is_the_generated_table():
 
 def test_every_parameter_has_a_source_and_reason():
     for p in ParameterSet().specs:
-        assert p.source in ("paper", "lineage", "trained", "chosen"), p.name
+        assert p.source in SOURCES, p.name
         assert p.doc, p.name
         assert p.low <= p.default <= p.high, p.name
 
