@@ -108,6 +108,20 @@ class TaskSection(StrictModel):
     env_kwargs: dict[str, Any] = Field(
         default_factory=dict, description="arguments of gym.make(env_id, ...)"
     )
+    reflexes: bool | str = Field(
+        False,
+        description="leg reflexes / backbone control: false, true or a preset "
+        "(off, search, elevate, legs, backbone, all; the backbone needs "
+        "env_kwargs.drive_backbone: true); search their weights with params [reflex, bjc]",
+    )
+
+    @field_validator("reflexes")
+    @classmethod
+    def _reflexes(cls, v: bool | str) -> bool | str:
+        from amos_gym.neural.network import reflex_parts
+
+        reflex_parts(v)  # raises for an unknown preset
+        return v
 
     @field_validator("env_kwargs")
     @classmethod

@@ -75,7 +75,7 @@ def make_tasks(cfg: EvolveConfig, base: ParameterSet) -> list[Task]:
     """The config's tasks: one per env id (one parameter set for several robots)."""
     t = cfg.task
     return [
-        Task(i, float(t.seconds), t.controller, t.objective, dict(t.env_kwargs), base)
+        Task(i, float(t.seconds), t.controller, t.objective, dict(t.env_kwargs), base, t.reflexes)
         for i in cfg.env_ids
     ]
 

@@ -203,8 +203,13 @@ def _reflex_table() -> list[Parameter]:
            "drive stays near 0.45 there for about 8 steps), which opens after the foot signal "
            "has seen the lift-off and closes 5 steps before the CTr neuron lowers the foot; "
            "stands for the reference's 'TC pre-motor rising' ([W] NLC:491-504)"),
+        _p("reflex.elev_steps", 4.0, 1.0, 10.0, "chosen",
+           "steps in a row of foot contact during the swing that trigger the elevation reflex. "
+           "The reference triggers at once (one 10 Hz step); in the flat AmosWD06-v0 / WD08 "
+           "scenes the swinging feet of the paper's gait touch the ground for 1 to 3 steps in "
+           "a row (600 steps, seed 0), so 4 (0.16 s) keeps those from lifting the legs"),
         _p("reflex.elev_in", 1.0, 0.0, 2.0, "lineage",
-           "elevation trace y = x + 0.5 y: x (a foot contact in swing) weight ([W] NPL:173-187)"),
+           "elevation trace y = x + 0.5 y: trigger x weight ([W] NPL:173-187)"),
         _p("reflex.elev_leak", elev_leak, 0.0, 0.95, "derived",
            "elevation trace leak: 0.5 per 10 Hz step ([W] NPL:173-187) ** (10/25); held about "
            "11 steps (0.43 s) after the trigger ends, as the reference's ~4 steps at 10 Hz"),

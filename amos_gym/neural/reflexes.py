@@ -36,10 +36,17 @@ of leg ``L`` (``R1``, ``L2``, ...; group sign ``s`` of :func:`amos_gym.contract.
   only after a start ([P] NLC:3329-3331).
 - ``SW.L`` (sigmoid): the raised part of the swing on the delayed phase,
   sigmoid(swing_gain s PH.d3 + swing_bias + 120 (PH.start - 1)).
-- ``ER.L.y`` (linear): the elevation trace ``y(t+1) = leak y + elev_in SW (1 - fs) / 2``, a
-  foot contact during the swing (a blocked swing), the SW gate again a Modulation.
+- ``ER.L.g`` (sigmoid): a contact during the swing (a blocked swing?), the AND
+  sigmoid(20 (SW + (1 - fs) / 2 - 1.5)).
+- ``ER.L.n`` (linear): how many steps in a row it has lasted, ``n(t+1) = g n + g`` (the
+  self-connection gated by g through a Modulation: 0 again as soon as g is off).
+- ``ER.L.x`` (sigmoid): the trigger, n >= ``elev_steps`` (4), sigmoid(20 (n - elev_steps +
+  0.5)). The reference triggers at once; in the flat scenes the swinging feet of the paper's
+  gait scuff the ground for 1 to 3 steps in a row, which must not lift them.
+- ``ER.L.y`` (linear): the elevation trace ``y(t+1) = leak y + elev_in x``.
 - ``ER.L`` (sigmoid): the elevation reflex, sigmoid(elev_gain y + elev_bias), on while
-  y > 0.05 (held about 11 steps, 0.43 s, after the contact ends): CTr up, FTi extended, TC back.
+  y > 0.05 (held about 11 steps, 0.43 s, after the trigger ends): CTr up, FTi extended, TC
+  back.
 
 All step counts of the reference (10 Hz) are rescaled to the 25 Hz control rate (see the
 ``reflex.*`` notes). With both reflexes off nothing here is built (``build_network``).
@@ -68,6 +75,8 @@ DELAYED_PHASE = f"PH.d{SENSE_DELAY}"
 START = "PH.start"
 START_LEAK = 0.8
 START_GAIN = 120.0
+#: steepness of the elevation reflex's AND and count threshold (fixed steps: not searched)
+AND_GAIN = 20.0
 
 
 def contact_unit(leg: str) -> str:
@@ -167,13 +176,23 @@ def _searching(net: Network, leg: Leg, legs: int) -> None:
 
 def _elevation(net: Network, leg: Leg) -> None:
     sw = _swing(net, leg)
-    fs, y, e = foot_signal(leg.name), f"ER.{leg.name}.y", f"ER.{leg.name}"
+    fs, e = foot_signal(leg.name), f"ER.{leg.name}"
+    g, n, x, y = (f"{e}.{k}" for k in "gnxy")
+    # g = [SW and contact]: sigmoid(20 (SW - fs / 2 - 1))
+    net.add_neuron(g, "sigmoid", -AND_GAIN, MODULE)
+    net.connect(sw, g, AND_GAIN, MODULE)
+    net.connect(fs, g, -0.5 * AND_GAIN, MODULE)
+    # n(t+1) = g n + g: the steps in a row with a contact during the swing
+    net.add_neuron(n, "linear", 0.0, MODULE)
+    net.connect(g, n, 1.0, MODULE)
+    net.connect(n, n, 0.0, MODULE)
+    net.modulate(n, n, g, 1.0)
+    # x = [n >= elev_steps]: sigmoid(20 (n - elev_steps + 0.5))
+    net.add_neuron(x, "sigmoid", Ref("reflex.elev_steps", -AND_GAIN, 0.5 * AND_GAIN), MODULE)
+    net.connect(n, x, AND_GAIN, MODULE)
     net.add_neuron(y, "linear", 0.0, MODULE)
     net.connect(y, y, "reflex.elev_leak", MODULE)
-    # + elev_in SW (1 - fs) / 2: a contact during the swing
-    net.connect(sw, y, Ref("reflex.elev_in", 0.5), MODULE)
-    net.connect(fs, y, 0.0, MODULE)
-    net.modulate(fs, y, sw, Ref("reflex.elev_in", -0.5))
+    net.connect(x, y, "reflex.elev_in", MODULE)
     net.add_neuron(e, "sigmoid", "reflex.elev_bias", MODULE)
     net.connect(y, e, "reflex.elev_gain", MODULE)
     net.connect(e, leg.motor("C"), "reflex.elev_ctr", MODULE)

@@ -30,6 +30,7 @@ from amos_gym.envs.core import Rows, Scenario, control_dt
 from amos_gym.envs.physics import default_threads
 from amos_gym.neural import Network, ParameterSet
 from amos_gym.neural.best import Best, load_best
+from amos_gym.neural.network import ReflexesArg, reflex_parts
 from amos_gym.neural.patterns import PATTERNS
 from amos_gym.rollout import metrics
 from amos_gym.rollout.recorder import Recorder
@@ -50,7 +51,10 @@ class Task:
     - ``objective``: a metric name of :data:`amos_gym.rollout.metrics.METRICS`, or a mapping
       ``{name: weight}`` (a weighted sum), averaged over the seeds;
     - ``params``: the values of every parameter that the population does not set (the paper's
-      by default).
+      by default);
+    - ``reflexes``: the controller's leg reflexes / backbone control (False: none, the paper's
+      controller; True or a preset of ``amos_gym.neural.network.REFLEX_PRESETS``); with the
+      backbone the env must be made with ``drive_backbone=True`` in ``env_kwargs``.
     """
 
     env_id: str
@@ -59,6 +63,7 @@ class Task:
     objective: str | Mapping[str, float] = "forward_velocity"
     env_kwargs: Mapping[str, Any] = field(default_factory=dict)
     params: ParameterSet | None = None
+    reflexes: ReflexesArg = False
 
     def __post_init__(self) -> None:
         spec = gym.spec(self.env_id)  # raises for an unknown id
@@ -77,6 +82,11 @@ class Task:
                 raise ValueError(f"Task.env_kwargs: {bad!r} is a rendering option")
         check_env_kwargs(self.env_id, self.env_kwargs, rendering=False)
         metrics.spec_names(self.objective)
+        if "backbone" in reflex_parts(self.reflexes) and not self.env_kwargs.get("drive_backbone"):
+            raise ValueError(
+                f"Task.reflexes={self.reflexes!r} drives the backbone joint: give env_kwargs "
+                "drive_backbone=True (its action BJ follows the leg motors)"
+            )
 
     @property
     def task_kwargs(self) -> dict[str, Any]:
@@ -152,9 +162,14 @@ def make_policy(task: Task, rows: Rows, values: np.ndarray, networks: list[Netwo
     from amos_gym.control import LocomotionPolicy, SensorDrivenPolicy
 
     name = rows.robot.name
+    extra = {"reflexes": task.reflexes} if task.reflexes else {}
     if task.controller == SENSOR:
-        return SensorDrivenPolicy(name, values, rows.observation_structure, network=networks)
-    return LocomotionPolicy(name, pattern=task.controller, params=values, network=networks)
+        return SensorDrivenPolicy(
+            name, values, rows.observation_structure, network=networks, **extra
+        )
+    if extra:
+        extra["observation_structure"] = rows.observation_structure
+    return LocomotionPolicy(name, pattern=task.controller, params=values, network=networks, **extra)
 
 
 def evaluate(

@@ -71,7 +71,7 @@ def test_searching_reflex_does_nothing_with_the_foot_on_the_ground():
 
 
 def _blocked_swing(reflexes: str = "elevate"):
-    """R2's swing is blocked for 3 steps (its foot touches); the foot then hangs free for 12
+    """R2's swing is blocked for 6 steps (its foot touches); the foot then hangs free for 12
     steps, then touches down with the reflex-free robot's phase again."""
     free = LocomotionController(6)
     ctrl = LocomotionController(6, reflexes=reflexes)
@@ -81,9 +81,9 @@ def _blocked_swing(reflexes: str = "elevate"):
         contacts = _down(a, ctrl)
         if blocked is None and t > 60 and ctrl.signal("SW.R2")[0] > 0.9:
             blocked = t
-        if blocked is not None and blocked <= t < blocked + 3:
+        if blocked is not None and blocked <= t < blocked + 6:
             contacts[LEGS.index("R2")] = STANCE_LOAD
-        elif blocked is not None and blocked + 3 <= t < blocked + 15:
+        elif blocked is not None and blocked + 6 <= t < blocked + 18:
             contacts[LEGS.index("R2")] = 0.0
         out.append(ctrl.step(contacts=contacts)[0].copy())
         out_free.append(a)
