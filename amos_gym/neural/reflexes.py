@@ -12,9 +12,10 @@ of leg ``L`` (``R1``, ``L2``, ...; group sign ``s`` of :func:`amos_gym.contract.
 - ``FS.L`` (tanh): the foot signal fs = tanh(5 m + 2 fs), +1 = no contact, -1 = contact
   (the reference's NPL foot preprocessing).
 - ``PH.d1`` .. ``PH.d3`` (linear, shared by the legs): H14 delayed by 1..3 steps, the phase
-  as the foot sensors see it. A contact reaches fs two network steps after the env measured
-  it, and the env measures the step after the action: the foot signal lags the CTr neuron by
-  about :data:`SENSE_DELAY` = 3 steps (chosen; the in-scene tests may tune it).
+  as the foot sensors see it. fs follows the contact input one network step later (FC -> m
+  in the step that receives it, m -> fs in the next), the env senses a contact one step after
+  the action and the servos take about one more: fs lags the CTr neuron by about
+  :data:`SENSE_DELAY` = 3 steps (chosen; the in-scene tests may tune it).
 - ``ST.L`` (sigmoid): stance, sigmoid(-stance_gain s H14 + stance_bias). ``s H14`` is what
   drives the leg's CTr motor neuron (motor.py), so ST is 1 while that neuron holds the leg
   down (stance) and 0 while it lifts it; it updates in the same step as the CTr neuron. The
