@@ -119,6 +119,7 @@ class Controller:
     env_kwargs: Mapping[str, Any] = field(default_factory=dict)
     params: ParameterSet | None = None  # None: the paper's
     source: str = "paper"  # where the parameters come from
+    searched: tuple[str, ...] = ()  # the evolved parameters' names
 
 
 def evolved_path(root: Path, robot: str) -> Path:
@@ -132,8 +133,11 @@ def controllers(robot: str, evolved_root: Path | None = None) -> list[Controller
     out = [Controller("paper"), Controller("reflexes", preset, dict(extra), None, "hand-set")]
     path = None if evolved_root is None else evolved_path(evolved_root, robot)
     if path is not None and path.is_file():
+        best = load_best(path)
         src = f"evolve_{robot}/best.json"  # relative to the results folder
-        out.append(Controller("evolved", preset, dict(extra), load_best(path).params, src))
+        preset = best.meta.get("task", {}).get("reflexes", preset)  # what the run trained
+        names = tuple(best.meta.get("searched", ()))
+        out.append(Controller("evolved", preset, dict(extra), best.params, src, names))
     return out
 
 
@@ -320,6 +324,20 @@ def machine() -> dict[str, Any]:
     return out
 
 
+def controller_record(c: Controller) -> dict[str, Any]:
+    """What results.json says of a controller (an evolved one: each searched parameter's
+    hand-set and evolved value)."""
+    hand = ParameterSet()
+    weights = {n: [float(hand[n]), float(c.params[n])] for n in c.searched if c.params}
+    return {
+        "name": c.name,
+        "reflexes": c.reflexes,
+        "env_kwargs": dict(c.env_kwargs),
+        "source": c.source,
+        "weights": weights,
+    }
+
+
 def _log(msg: str) -> None:
     print(msg, file=sys.stderr, flush=True)
 
@@ -342,15 +360,7 @@ def run_sweep(
     for robot in robots:
         tr0 = time.perf_counter()
         ctrls = controllers(robot, evolved_root)
-        used[robot] = [
-            {
-                "name": c.name,
-                "reflexes": c.reflexes,
-                "env_kwargs": dict(c.env_kwargs),
-                "source": c.source,
-            }
-            for c in ctrls
-        ]
+        used[robot] = [controller_record(c) for c in ctrls]
         for ctrl in ctrls:
             for kind, levels in profile.levels.items():
                 for level in levels:

@@ -197,6 +197,29 @@ def _controllers_text(results: Mapping[str, Any]) -> str:
     )
 
 
+def weights_lines(results: Mapping[str, Any]) -> list[str]:
+    """Per robot: the evolved reflex weights against the hand-set ones, or "(no run)"."""
+    out = []
+    for robot, cs in results["controllers"].items():
+        ev = [c for c in cs if c["name"] == "evolved"]
+        if not ev:
+            out += [
+                f"{robot.upper()}: (no run: `amos evolve configs/reflex_rough_{robot}.yaml "
+                f"--out docs/terrain/evolve_{robot}`)",
+                "",
+            ]
+            continue
+        out += [
+            f"{robot.upper()} (`{ev[0]['source']}`):",
+            "",
+            "| parameter | hand-set | evolved |",
+            "|---|---:|---:|",
+        ]
+        out += [f"| `{n}` | {a:.4g} | {b:.4g} |" for n, (a, b) in ev[0]["weights"].items()]
+        out.append("")
+    return out
+
+
 def _no_runs(results: Mapping[str, Any]) -> list[str]:
     """A line per robot without an ``evolved`` controller."""
     return [
@@ -280,6 +303,14 @@ def markdown(results: Mapping[str, Any], images: str = "terrain") -> str:
             f"![climb]({images}/climb.png)",
             "",
         ]
+    out += [
+        "## Evolved reflex weights",
+        "",
+        "CMA-ES on training terrains (`configs/reflex_rough_<robot>.yaml`: "
+        "`terrain_split: train`), measured above on the held-out ones as `evolved`.",
+        "",
+        *weights_lines(results),
+    ]
     quick = (
         [
             f"Profile `{results['profile']}`: a smoke run with {len(seeds)} seeds per point; its "
