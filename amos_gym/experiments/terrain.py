@@ -26,7 +26,7 @@ import platform
 import sys
 import time
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import metadata
 from pathlib import Path
 from typing import Any
@@ -127,8 +127,19 @@ def evolved_path(root: Path, robot: str) -> Path:
     return Path(root) / f"evolve_{robot}" / "best.json"
 
 
-def controllers(robot: str, evolved_root: Path | None = None) -> list[Controller]:
-    """``paper``, ``reflexes`` and (when its best.json exists) ``evolved`` for ``robot``."""
+def controllers(
+    robot: str,
+    evolved_root: Path | None = None,
+    env_kwargs: Mapping[str, Mapping[str, Any]] | None = None,
+) -> list[Controller]:
+    """``paper``, ``reflexes`` and (when its best.json exists) ``evolved`` for ``robot``;
+    ``env_kwargs``: extra env arguments per controller name (added to :data:`REFLEXES`')."""
+    out = _controllers(robot, evolved_root)
+    more = env_kwargs or {}
+    return [replace(c, env_kwargs={**c.env_kwargs, **more.get(c.name, {})}) for c in out]
+
+
+def _controllers(robot: str, evolved_root: Path | None) -> list[Controller]:
     preset, extra = REFLEXES[robot]
     out = [Controller("paper"), Controller("reflexes", preset, dict(extra), None, "hand-set")]
     path = None if evolved_root is None else evolved_path(evolved_root, robot)
@@ -350,38 +361,36 @@ def run_sweep(
     threads: int | None = None,
     command: str = COMMAND,
     log: bool = True,
+    env_kwargs: Mapping[str, Mapping[str, Any]] | None = None,
 ) -> dict[str, Any]:
     """Every point and the climb sweep of ``profile``: the results dict that ``results.json``
-    holds (its own record: code version, machine, start and wall time)."""
+    holds (its own record: code version, machine, start and wall time). ``env_kwargs``: extra
+    env arguments per controller name (:func:`controllers`)."""
     started = dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds")
     t0 = time.perf_counter()
     points, climb, walls = [], [], {}
     used: dict[str, list[dict[str, Any]]] = {}
+    done: dict[tuple, dict[str, Any]] = {}  # a climb height the speed sweep ran already
+
+    def point(
+        robot: str, ctrl: Controller, kind: str, level: float, seconds: float, seeds: Sequence[int]
+    ) -> dict[str, Any]:
+        key = (robot, ctrl.name, kind, float(level), float(seconds), tuple(seeds))
+        if key not in done:
+            done[key] = run_point(robot, ctrl, kind, level, seconds, seeds, noise, threads)
+        return done[key]
+
     for robot in robots:
         tr0 = time.perf_counter()
-        ctrls = controllers(robot, evolved_root)
+        ctrls = controllers(robot, evolved_root, env_kwargs)
         used[robot] = [controller_record(c) for c in ctrls]
         for ctrl in ctrls:
             for kind, levels in profile.levels.items():
                 for level in levels:
-                    points.append(
-                        run_point(
-                            robot, ctrl, kind, level, profile.seconds, profile.seeds, noise, threads
-                        )
-                    )
+                    points.append(point(robot, ctrl, kind, level, profile.seconds, profile.seeds))
             for h in profile.climb_heights:
-                climb.append(
-                    run_point(
-                        robot,
-                        ctrl,
-                        "obstacle",
-                        h,
-                        profile.climb_seconds,
-                        profile.climb_seeds,
-                        noise,
-                        threads,
-                    )
-                )
+                secs, seeds = profile.climb_seconds, profile.climb_seeds
+                climb.append(point(robot, ctrl, "obstacle", h, secs, seeds))
             if log:
                 _log(f"{robot} {ctrl.name}: {time.perf_counter() - tr0:.0f} s")
         walls[robot] = time.perf_counter() - tr0
@@ -456,7 +465,11 @@ def climb_to_film(results: Mapping[str, Any]) -> dict[str, Any] | None:
 
 
 def record_climb(
-    results: Mapping[str, Any], video: Path, evolved_root: Path | None = None, every: int = 2
+    results: Mapping[str, Any],
+    video: Path,
+    evolved_root: Path | None = None,
+    every: int = 2,
+    env_kwargs: Mapping[str, Mapping[str, Any]] | None = None,
 ) -> tuple[dict[str, Any], list[np.ndarray]] | None:
     """Film :func:`climb_to_film`'s episode (``MUJOCO_GL=egl``, rgb_array, imageio) into
     ``video``; returns what was filmed and its frames (every ``every``-th step)."""
@@ -467,7 +480,8 @@ def record_climb(
     if what is None:
         return None
     os.environ.setdefault("MUJOCO_GL", "egl")
-    ctrl = next(c for c in controllers(what["robot"], evolved_root) if c.name == what["controller"])
+    ctrls = controllers(what["robot"], evolved_root, env_kwargs)
+    ctrl = next(c for c in ctrls if c.name == what["controller"])
     task = make_task(
         what["robot"],
         ctrl,
@@ -510,6 +524,20 @@ def record_climb(
 
 
 # --------------------------------------------------------------------------- CLI
+def parse_controller_kwargs(items: Sequence[str]) -> dict[str, dict[str, Any]]:
+    """``["reflexes:key=value", ...]`` as {controller: {key: value}} (values read as YAML)."""
+    import yaml
+
+    out: dict[str, dict[str, Any]] = {}
+    for item in items:
+        name, sep, rest = item.partition(":")
+        key, eq, value = rest.partition("=")
+        if not (sep and eq and name and key):
+            raise SystemExit(f"--controller-kwargs: expected NAME:KEY=VALUE, got {item!r}")
+        out.setdefault(name, {})[key] = yaml.safe_load(value)
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=Path("docs/terrain"), help="results folder")
@@ -522,6 +550,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         default=None,
         help="folder of evolve_<robot>/best.json (default: --out)",
     )
+    ap.add_argument(
+        "--controller-kwargs",
+        nargs="*",
+        default=[],
+        metavar="NAME:KEY=VALUE",
+        help="an extra env argument of one controller (VALUE read as YAML), e.g. "
+        "reflexes:drive_backbone=true",
+    )
     ap.add_argument("--video", type=Path, default=Path("runs/terrain/climb.mp4"))
     ap.add_argument("--no-video", action="store_true", help="skip the climb video and filmstrip")
     args = ap.parse_args(argv)
@@ -529,11 +565,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     command = " ".join(["python -m amos_gym.experiments.terrain", *(argv or sys.argv[1:])])
     evolved_root = args.evolved if args.evolved is not None else args.out
     out: Path = args.out
-    results = run_sweep(profile, args.robots, args.noise, evolved_root, command=command)
+    extra = parse_controller_kwargs(args.controller_kwargs)
+    results = run_sweep(
+        profile, args.robots, args.noise, evolved_root, command=command, env_kwargs=extra
+    )
     report.speed_falls_figure(results, out / "speed_falls.png")
     results["film"] = None
     if not args.no_video:
-        got = record_climb(results, args.video, evolved_root)
+        got = record_climb(results, args.video, evolved_root, env_kwargs=extra)
         if got is not None:
             results["film"], frames = got
             report.filmstrip(frames, out / "climb.png", results["film"])

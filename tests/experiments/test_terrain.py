@@ -139,3 +139,17 @@ def test_a_tiny_sweep_round_trips_through_json_and_renders(tmp_path: Path) -> No
     assert "75%" in text and "85%" in text and "WD08, random blocks, speed: reflexes" in text
     R.speed_falls_figure(back, tmp_path / "f.png")
     assert (tmp_path / "f.png").stat().st_size > 0
+
+
+def test_controllers_take_extra_env_kwargs_per_controller(tmp_path: Path) -> None:
+    extra = T.parse_controller_kwargs(["reflexes:sensor_noise=0.1", "reflexes:x=[1, 2]"])
+    assert extra == {"reflexes": {"sensor_noise": 0.1, "x": [1, 2]}}
+    paper, refl = T.controllers("wd06", tmp_path, {"reflexes": {"servo_latency": 0.0}})
+    assert paper.env_kwargs == {} and paper.reflexes is False
+    assert refl.reflexes == "all" and refl.env_kwargs == {
+        "drive_backbone": True,
+        "servo_latency": 0.0,
+    }
+    task = T.make_task("wd06", refl, "steps", 0.02, 1.0, 0.0)
+    assert task.env_kwargs["terrain_split"] == "eval" and task.env_kwargs["drive_backbone"]
+    assert [c.name for c in T.controllers("wd08")] == ["paper", "reflexes"]
