@@ -14,7 +14,12 @@ for the largest climbable height (:func:`climbed`, :func:`climbable`).
 record: code version, machine, start and wall time), ``docs/terrain.md``
 (:mod:`.terrain_report`), the figure and the climb filmstrip; the video goes to
 ``runs/terrain/climb.mp4``. ``--quick``: the notebook's short sweep (the document next to the
-results).
+results; about 12 s of sweep, 35 s with the video, on 2 cores).
+
+Cost (2 cores, AMD EPYC): the full sweep of WD08 took 200 s (paper 86 s, reflexes 114 s, before
+the climb sweep reused the speed sweep's obstacle heights); WD06 costs about the same, so both
+robots take about 7 min, about 10 min with both evolved controllers, plus up to a minute of
+video: one run, no resume.
 """
 
 from __future__ import annotations
