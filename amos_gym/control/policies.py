@@ -14,6 +14,13 @@ control: the policy then reads the ``foot_contacts`` group (and, with the backbo
 IR of the ``ir`` group) of the observation, located by ``observation_structure``. With the
 backbone (``"backbone"``, ``"all"``; AMOS-WD06 only) the action has one more entry, ``BJ``,
 after the leg motors: make the env with ``drive_backbone=True``.
+
+``ctr_reach=`` (below, above) degrees is the env's CTr reach (its option ``ctr_reach``): the
+controller's motor stage maps the paper gait onto it unchanged and adds the leg reflexes' range
+shifts (:mod:`amos_gym.neural.motor_stage`). None (default): the leg reflexes'
+``REFLEX_REACH`` (35, 25) with them, else (0, 0). It must be the env's: make the env with
+``ctr_reach=REFLEX_REACH`` for a policy with leg reflexes (``rollout.Task`` and
+``SensorDrivenPolicy.from_env`` do; a policy cannot see the env's map).
 """
 
 from __future__ import annotations
@@ -85,9 +92,11 @@ class _Policy:
         network: NetworkArg,
         reflexes: ReflexesArg = False,
         structure: Mapping[str, slice] | None = None,
+        ctr_reach: tuple[float, float] | None = None,
     ) -> None:
         self.robot = get_robot(robot)
         self.reflexes = reflexes
+        self.ctr_reach = ctr_reach
         self._reflex_obs(reflex_parts(reflexes), structure)
         source = None  # the best.json whose network this policy runs
         if isinstance(params, np.ndarray):
@@ -171,6 +180,8 @@ class _Policy:
         args = {"params": params, "batch": batch, "network": self.network}
         if self.reflexes:
             args["reflexes"] = self.reflexes
+        if self.ctr_reach is not None:
+            args["ctr_reach"] = self.ctr_reach
         return args
 
     def _make(self, batch: int) -> LocomotionController | SensorDrivenController:
@@ -234,13 +245,14 @@ class LocomotionPolicy(_Policy):
         network: NetworkArg = None,
         reflexes: ReflexesArg = False,
         observation_structure: Mapping[str, slice] | None = None,
+        ctr_reach: tuple[float, float] | None = None,
     ) -> None:
         if (pattern is None) == (inputs is None):
             raise ValueError("give exactly one of pattern= or inputs=")
         self.pattern = pattern
         self.inputs = None if inputs is None else np.asarray(inputs, dtype=float)
         self.modulation = float(modulation)
-        super().__init__(robot, params, network, reflexes, observation_structure)
+        super().__init__(robot, params, network, reflexes, observation_structure, ctr_reach)
 
     def _make(self, batch: int) -> LocomotionController:
         c = LocomotionController(self.robot.n_legs, pattern=None, **self._controller_args(batch))
@@ -278,6 +290,7 @@ class SensorDrivenPolicy(_Policy):
         observation_structure: Mapping[str, slice] | None = None,
         network: NetworkArg = None,
         reflexes: ReflexesArg = False,
+        ctr_reach: tuple[float, float] | None = None,
     ) -> None:
         spec = get_robot(robot)
         structure = dict(observation_structure or default_observation_structure(spec))
@@ -289,7 +302,7 @@ class SensorDrivenPolicy(_Policy):
         idx["UD"] = structure["ud"].start
         self._sensor_idx = np.array([idx[n] for n in SENSOR_NAMES])
         self.observation_structure = structure
-        super().__init__(robot, params, network, reflexes, structure)
+        super().__init__(robot, params, network, reflexes, structure, ctr_reach)
 
     @classmethod
     def from_env(
@@ -299,8 +312,8 @@ class SensorDrivenPolicy(_Policy):
         network: NetworkArg = None,
         reflexes: ReflexesArg = False,
     ) -> SensorDrivenPolicy:
-        """The policy for ``env`` (a single env or a vector env): its robot and observation
-        layout."""
+        """The policy for ``env`` (a single env or a vector env): its robot, observation
+        layout and CTr reach."""
         u = env.unwrapped
         robot = u.robot.name if hasattr(u, "robot") else u.rows.robot.name
         return cls(
@@ -309,6 +322,7 @@ class SensorDrivenPolicy(_Policy):
             observation_structure=u.observation_structure,
             network=network,
             reflexes=reflexes,
+            ctr_reach=u.rows.scenario.ctr_reach,
         )
 
     def _make(self, batch: int) -> SensorDrivenController:

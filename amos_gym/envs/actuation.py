@@ -5,7 +5,12 @@ One code path for every env and every row of a batch. An action row is one motor
 ``drive_backbone`` then ``BJ``, with ``drive_tail`` then ``tail_yaw, tail_pitch``); it is clipped
 to [-1, 1] and mapped linearly onto the robot's walking range of each joint
 (``RobotSpec.activation_to_target``: -1 -> ``act_low``, +1 -> ``act_high``), BJ and the tail onto
-their control ranges (0 -> the middle of the range). With ``servo_latency = L`` the servos
+their control ranges (0 -> the middle of the range). ``ctr_reach = (below, above)`` degrees
+(the scenario's option; (0, 0) by default) widens the CTr map only: -1 -> ``act_low - below``,
++1 -> ``act_high + above``, linear, the room AMOS II's motor mapping leaves its leg reflexes
+(the searching reflex lowers a foot below the stance end of the range, the elevation reflex
+lifts it above the swing end; ``amos_gym.neural.motor_stage`` maps the paper gait onto it
+unchanged). With ``servo_latency = L`` the servos
 receive the target of L control steps before (the start posture for the first L steps).
 """
 
@@ -28,8 +33,18 @@ class Actuation:
         index: SceneIndex,
         drive_tail: bool,
         drive_backbone: bool = False,
+        ctr_reach: tuple[float, float] = (0.0, 0.0),
     ) -> None:
         self.robot = robot = index.robot
+        self.ctr_reach = (float(ctr_reach[0]), float(ctr_reach[1]))
+        #: the leg map's mid and half range (rad) with the CTr reach; None: the robot's own
+        self.leg_map: tuple[np.ndarray, np.ndarray] | None = None
+        if self.ctr_reach != (0.0, 0.0):
+            lo, hi = np.array(robot.act_low, dtype=float), np.array(robot.act_high, dtype=float)
+            ctr = np.arange(1, robot.n_joints, 3)  # T, C, F per leg
+            lo[ctr] -= math.radians(self.ctr_reach[0])
+            hi[ctr] += math.radians(self.ctr_reach[1])
+            self.leg_map = (0.5 * (hi + lo), 0.5 * (hi - lo))
         #: actuators driven after the legs: BJ (``drive_backbone``), then the tail
         extra = ((BACKBONE,) if drive_backbone else ()) + (TAIL if drive_tail else ())
         self.names: tuple[str, ...] = tuple(robot.motor_names) + extra
@@ -68,12 +83,19 @@ class Actuation:
 
     def targets(self, a: np.ndarray) -> np.ndarray:
         """Servo targets (R, n) in rad of checked action rows (clipped to [-1, 1] first): the
-        legs through ``RobotSpec.activation_to_target``, BJ and the tail through their ranges."""
+        legs through ``RobotSpec.activation_to_target`` (CTr widened by ``ctr_reach``), BJ and
+        the tail through their ranges."""
         if not self.extra:
-            return self.robot.activation_to_target(a)
+            return self._legs(a)
         nj = self.robot.n_joints
         extra = np.clip(a[:, nj:], -1.0, 1.0) * self.extra_half + self.extra_mid
-        return np.concatenate([self.robot.activation_to_target(a[:, :nj]), extra], axis=1)
+        return np.concatenate([self._legs(a[:, :nj]), extra], axis=1)
+
+    def _legs(self, a: np.ndarray) -> np.ndarray:
+        if self.leg_map is None:
+            return self.robot.activation_to_target(a)
+        mid, half = self.leg_map
+        return np.clip(a, -1.0, 1.0) * half + mid
 
 
 class ServoDelay:

@@ -105,6 +105,11 @@ class Scenario:
     backbone joint BJ (WD06 only; else ``ValueError``), then the tail; off, BJ and the tail are
     held at their start angles.
 
+    ``ctr_reach`` = (below, above), degrees >= 0: the CTr map of activation -> target reaches
+    that far beyond the walking range (-1 -> ``act_low - below``, +1 -> ``act_high + above``,
+    linear), the range that AMOS II's motor mapping gives its leg reflexes
+    (:mod:`.actuation`); (0, 0), the default, is the walking range, bit for bit.
+
     ``randomize`` (:mod:`.randomize`): the quantities each row draws at every reset, applied to
     the row's model values; it never compiles (None or ``{}``: the nominal model, untouched).
     """
@@ -121,6 +126,7 @@ class Scenario:
         servo_latency: int = 0,
         drive_tail: bool = False,
         drive_backbone: bool = False,
+        ctr_reach: tuple[float, float] = (0.0, 0.0),
         include_joint_angles: bool = True,
         include_foot_contacts: bool = True,
         include_ir: bool = True,
@@ -157,6 +163,7 @@ class Scenario:
                 f"{self.robot.name!r} has none"
             )
         self.drive_backbone = bool(drive_backbone)
+        self.ctr_reach: tuple[float, float] = _reach(ctr_reach)
         self.include: Mapping[str, bool] = MappingProxyType(
             {
                 "joint_angles": include_joint_angles,
@@ -250,6 +257,19 @@ def _positive(name: str, value: Any, alternative: str = "") -> float:
     return x
 
 
+def _reach(value: Any) -> tuple[float, float]:
+    """``ctr_reach`` as (below, above) finite degrees >= 0, else ``ValueError``."""
+    try:
+        below, above = (float(v) for v in value)
+    except (TypeError, ValueError):
+        below = above = math.nan
+    if not (math.isfinite(below) and math.isfinite(above) and below >= 0 and above >= 0):
+        raise ValueError(
+            f"ctr_reach must be (below, above), two finite degrees >= 0, got {value!r}"
+        )
+    return below, above
+
+
 def scene_path(robot: RobotSpec, xml_file: str | Path | None) -> Path:
     """The scene file of a task: ``xml_file`` (a path or a file in ``assets/``), else the
     robot's scene."""
@@ -327,7 +347,9 @@ class Rows:
         self.sensing = Sensing(
             model, index, scenario.include, scenario.obs_groups(), scenario.sensor_noise
         )
-        self.actuation = Actuation(model, index, scenario.drive_tail, scenario.drive_backbone)
+        self.actuation = Actuation(
+            model, index, scenario.drive_tail, scenario.drive_backbone, scenario.ctr_reach
+        )
         self.delay = ServoDelay(
             self.n, scenario.servo_latency, len(index.act_ids), scenario.randomize.max_latency()
         )

@@ -257,6 +257,7 @@ class AmosWalkEnv(AmosEnv):
     | `servo_latency`              | 0           | control steps between an action and its effect |
     | `drive_tail`                 | False       | add `tail_yaw, tail_pitch` actions (WD06)      |
     | `drive_backbone`             | False       | add the backbone `BJ` action (WD06)            |
+    | `ctr_reach`                  | (0, 0)      | deg the CTr map reaches below / above its range|
     | `include_<group>`            | True        | each observation group (joint_angles, ...)     |
     | `terminate_when_upside_down` | True        | terminate when UD > 0.75                       |
     | `max_qvel`                   | 1000        | qvel norm above this counts as divergence      |

@@ -15,6 +15,7 @@ import numpy as np
 from amos_gym.contract import SENSOR_NAMES, leg_layout
 from amos_gym.neural.backbone import FRONT_IR
 from amos_gym.neural.graph import CompiledNetwork, Network, topology_difference
+from amos_gym.neural.motor_stage import REFLEX_REACH, MotorStage
 from amos_gym.neural.network import MODULATOR, ReflexesArg, build_network, reflex_parts
 from amos_gym.neural.params import ParameterSet
 from amos_gym.neural.patterns import INPUT_NAMES, check_inputs, pattern_inputs
@@ -98,6 +99,21 @@ class _NetworkController:
         self.motor_names = motors
         self.n_motors = len(motors)
         self._out = self.compiled.output_index
+        self._values = values
+        self.motor_stage: MotorStage | None = None
+        self.ctr_reach: tuple[float, float] = (0.0, 0.0)
+
+    def _motor_stage(self, legs: int, parts: tuple[str, ...], reach) -> None:
+        """The reflexes' motor mapping (:mod:`.motor_stage`) for an env of CTr reach ``reach``
+        (None: :data:`~amos_gym.neural.motor_stage.REFLEX_REACH` with leg reflexes, else (0,
+        0)); none with neither leg reflexes nor a reach (the paper's outputs, bit for bit)."""
+        legs_on = any(p in parts for p in ("search", "elevate"))
+        if reach is None:
+            reach = REFLEX_REACH if legs_on else (0.0, 0.0)
+        stage = MotorStage(self.compiled, legs, self.motor_names, self.params, self._values, reach)
+        self.ctr_reach = stage.reach
+        if legs_on or stage.reach != (0.0, 0.0):
+            self.motor_stage = stage
 
     def index_of(self, name: str, required_for: str | None = None) -> int:
         """Index of the neuron ``name`` in :attr:`compiled` (columns of ``runner.o``).
@@ -194,8 +210,12 @@ class _NetworkController:
         self.runner.o[np.ix_(idx, cols)] = v
 
     def _step(self, u: np.ndarray) -> np.ndarray:
-        o = self.runner.step(u)[:, self._out]
-        return o.copy() if isinstance(self._out, slice) else o
+        state = self.runner.step(u)
+        o = state[:, self._out]
+        o = o.copy() if isinstance(self._out, slice) else o
+        if self.motor_stage is not None:
+            return self.motor_stage(state, o)
+        return o
 
 
 def _unit_rows(x: np.ndarray, batch: int, names: Sequence[str], what: str) -> np.ndarray:
@@ -280,6 +300,11 @@ class LocomotionController(_NetworkController):
     contacts (``contacts=``, (batch, n_legs), touch force / robot weight in [0, 1]) and, with
     the backbone, the front IR readings (``front_ir=``, (batch, 2): IR_FR, IR_FL), and the
     outputs end with ``"BJ"``. With reflexes off (the default) nothing changes.
+
+    ``ctr_reach`` (below, above) degrees: the CTr reach of the env the actions are for (its
+    option ``ctr_reach``); the motor stage (:mod:`~amos_gym.neural.motor_stage`) keeps the
+    paper gait's targets under that map and adds the leg reflexes' range shifts. None: the
+    leg reflexes' :data:`~amos_gym.neural.motor_stage.REFLEX_REACH` with them, else (0, 0).
     """
 
     def __init__(
@@ -290,11 +315,13 @@ class LocomotionController(_NetworkController):
         pattern: str | Sequence[str] | None = "forward",
         network: Network | Sequence[Network] | None = None,
         reflexes: ReflexesArg = False,
+        ctr_reach: tuple[float, float] | None = None,
     ) -> None:
         leg_layout(legs)  # validates the leg count
         parts = reflex_parts(reflexes)
         net, motors = build_network(legs, sensor_driven=False, reflexes=reflexes)
         super().__init__(net if network is None else network, motors, params, batch)
+        self._motor_stage(legs, parts, ctr_reach)
         self.legs = legs
         self.reflexes = parts
         self._u = np.zeros((self.batch, self.compiled.n_inputs))
@@ -404,7 +431,8 @@ class SensorDrivenController(_NetworkController):
     ``reflexes`` (False, True or a preset of :data:`~amos_gym.neural.network.REFLEX_PRESETS`)
     adds the leg reflexes and/or the backbone control (which reads IR_FR, IR_FL from the
     sensors); :meth:`step` then also takes ``contacts`` (batch, n_legs), touch force / robot
-    weight in [0, 1], and with the backbone the outputs end with ``"BJ"``.
+    weight in [0, 1], and with the backbone the outputs end with ``"BJ"``. ``ctr_reach``: as
+    for :class:`LocomotionController`.
     """
 
     sensor_names = SENSOR_NAMES
@@ -416,11 +444,13 @@ class SensorDrivenController(_NetworkController):
         batch: int = 1,
         network: Network | Sequence[Network] | None = None,
         reflexes: ReflexesArg = False,
+        ctr_reach: tuple[float, float] | None = None,
     ) -> None:
         leg_layout(legs)
         parts = reflex_parts(reflexes)
         net, motors = build_network(legs, sensor_driven=True, reflexes=reflexes)
         super().__init__(net if network is None else network, motors, params, batch)
+        self._motor_stage(legs, parts, ctr_reach)
         self.legs = legs
         self.reflexes = parts
         self._reflex = _ReflexInputs(self.compiled, legs, parts, ir=False)

@@ -27,9 +27,9 @@ of leg ``L`` (``R1``, ``L2``, ...; group sign ``s`` of :func:`amos_gym.contract.
   ``A(t+1) = ST A + rate ST e``: the self-connection (weight 0) and the error input are gated
   by ST through :class:`~amos_gym.neural.graph.Modulation` (effective weight ``w + g o_m``),
   so A sums the error over the stance and is 0 again at the first swing step of the CTr
-  neuron. A drives the leg's CTr neuron down and its FTi neuron toward extension, with the
-  reference's relative sizes (CTr 115/110 front and middle, 115/150 hind; FTi 1; front legs
-  0.5).
+  neuron. A lowers the leg's CTr target and extends its FTi target by k A degrees in the
+  controller's motor stage (:mod:`.motor_stage`, the reference's motor mapping; CTr 115/110
+  front and middle, 115/150 hind; FTi 1; front legs 0.5).
 - ``PH.start`` (linear, shared): 0 at rest, ``1 - 0.8^t`` after t steps. The PSN's first
   steps from rest flip both leg groups up and down once (a 3-step transient that no foot
   follows); ``120 (PH.start - 1)`` in the swing detector keeps it off for the first 6 steps
@@ -46,8 +46,12 @@ of leg ``L`` (``R1``, ``L2``, ...; group sign ``s`` of :func:`amos_gym.contract.
   gait scuff the ground for 1 to 3 steps in a row, which must not lift them.
 - ``ER.L.y`` (linear): the elevation trace ``y(t+1) = leak y + elev_in x``.
 - ``ER.L`` (sigmoid): the elevation reflex, sigmoid(elev_gain y + elev_bias), on while
-  y > 0.05 (held about 11 steps, 0.43 s, after the trigger ends): CTr up, FTi extended, TC
-  back.
+  y > 0.05 (held about 11 steps, 0.43 s, after the trigger ends): in the motor stage
+  (:mod:`.motor_stage`) CTr to the top of the extended range, FTi to 0.7, TC back.
+
+The reflex units drive no motor neuron: the paper gait's neurons stay as they are, and the
+controller's motor stage (:mod:`.motor_stage`) reads ``SR.L`` and ``ER.L`` in the same step and
+shifts the joint targets in degrees, as AMOS II's motor mapping shifts its ranges.
 
 All step counts of the reference (10 Hz) are rescaled to the 25 Hz control rate (see the
 ``reflex.*`` notes). With both reflexes off nothing here is built (``build_network``).
@@ -63,10 +67,6 @@ from amos_gym.neural.graph import Network, Ref
 MODULE = "reflex"
 #: steepness of the contact binarisation (a fixed step: not searched)
 CONTACT_GAIN = 500.0
-#: the reference's CTr gains of the searching reflex (k_CTr; k_FTi = 1) and the front factor
-SEARCH_CTR_FRONT_MIDDLE = 115.0 / 110.0
-SEARCH_CTR_HIND = 115.0 / 150.0
-SEARCH_FRONT = 0.5
 KINDS = ("search", "elevate")
 #: steps by which the foot signal lags the CTr motor neuron (see the module docstring)
 SENSE_DELAY = 3
@@ -168,11 +168,6 @@ def _searching(net: Network, leg: Leg, legs: int) -> None:
     net.modulate(a, a, st, 1.0)
     net.connect(e, a, 0.0, MODULE)
     net.modulate(e, a, st, "reflex.search_rate")
-    hind = leg.index == legs // 2
-    k_ctr = SEARCH_CTR_HIND if hind else SEARCH_CTR_FRONT_MIDDLE
-    front = SEARCH_FRONT if leg.front else 1.0
-    net.connect(a, leg.motor("C"), Ref("reflex.search_ctr", -k_ctr * front), MODULE)
-    net.connect(a, leg.motor("F"), Ref("reflex.search_fti", front), MODULE)
 
 
 def _elevation(net: Network, leg: Leg) -> None:
@@ -196,9 +191,6 @@ def _elevation(net: Network, leg: Leg) -> None:
     net.connect(x, y, "reflex.elev_in", MODULE)
     net.add_neuron(e, "sigmoid", "reflex.elev_bias", MODULE)
     net.connect(y, e, "reflex.elev_gain", MODULE)
-    net.connect(e, leg.motor("C"), "reflex.elev_ctr", MODULE)
-    net.connect(e, leg.motor("F"), "reflex.elev_fti", MODULE)
-    net.connect(e, leg.motor("T"), "reflex.elev_tc", MODULE)
 
 
 def add_leg_reflexes(net: Network, legs: int, kinds: Iterable[str] = KINDS) -> None:

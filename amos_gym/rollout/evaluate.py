@@ -30,6 +30,7 @@ from amos_gym.envs.core import Rows, Scenario, control_dt
 from amos_gym.envs.physics import default_threads
 from amos_gym.neural import Network, ParameterSet
 from amos_gym.neural.best import Best, load_best
+from amos_gym.neural.motor_stage import REFLEX_REACH
 from amos_gym.neural.network import ReflexesArg, reflex_parts
 from amos_gym.neural.patterns import PATTERNS
 from amos_gym.rollout import metrics
@@ -54,7 +55,10 @@ class Task:
       by default);
     - ``reflexes``: the controller's leg reflexes / backbone control (False: none, the paper's
       controller; True or a preset of ``amos_gym.neural.network.REFLEX_PRESETS``); with the
-      backbone the env must be made with ``drive_backbone=True`` in ``env_kwargs``.
+      backbone the env must be made with ``drive_backbone=True`` in ``env_kwargs``. The leg
+      reflexes imply the env option ``ctr_reach`` = ``motor_stage.REFLEX_REACH`` (their room
+      below and above the CTr walking range) unless ``env_kwargs`` gives it; the policy always
+      gets the env's reach, so the paper gait's joint targets stay the same.
     """
 
     env_id: str
@@ -82,11 +86,21 @@ class Task:
                 raise ValueError(f"Task.env_kwargs: {bad!r} is a rendering option")
         check_env_kwargs(self.env_id, self.env_kwargs, rendering=False)
         metrics.spec_names(self.objective)
-        if "backbone" in reflex_parts(self.reflexes) and not self.env_kwargs.get("drive_backbone"):
+        parts = reflex_parts(self.reflexes)
+        if "backbone" in parts and not self.env_kwargs.get("drive_backbone"):
             raise ValueError(
                 f"Task.reflexes={self.reflexes!r} drives the backbone joint: give env_kwargs "
                 "drive_backbone=True (its action BJ follows the leg motors)"
             )
+        if ("search" in parts or "elevate" in parts) and "ctr_reach" not in self.env_kwargs:
+            kwargs = {**dict(self.env_kwargs), "ctr_reach": REFLEX_REACH}
+            object.__setattr__(self, "env_kwargs", kwargs)  # the reach the preset implies
+
+    @property
+    def ctr_reach(self) -> tuple[float, float]:
+        """The env's CTr reach (below, above) degrees, which the policy gets too."""
+        below, above = self.task_kwargs.get("ctr_reach", (0.0, 0.0))
+        return float(below), float(above)
 
     @property
     def task_kwargs(self) -> dict[str, Any]:
@@ -163,6 +177,8 @@ def make_policy(task: Task, rows: Rows, values: np.ndarray, networks: list[Netwo
 
     name = rows.robot.name
     extra = {"reflexes": task.reflexes} if task.reflexes else {}
+    if task.reflexes or rows.scenario.ctr_reach != (0.0, 0.0):
+        extra["ctr_reach"] = rows.scenario.ctr_reach  # the env's own map
     if task.controller == SENSOR:
         return SensorDrivenPolicy(
             name, values, rows.observation_structure, network=networks, **extra

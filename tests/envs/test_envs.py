@@ -205,6 +205,29 @@ def test_servo_latency_delays_targets() -> None:
     env.close()
 
 
+def test_ctr_reach_widens_the_ctr_map_only() -> None:
+    import math
+
+    targets = {}
+    for reach in ((0.0, 0.0), (35.0, 25.0)):
+        env = gym.make("AmosWD06-v0", ctr_reach=reach, reset_noise_scale=0.0)
+        env.reset(seed=0)
+        act = env.unwrapped.activation_to_target  # the env's map
+        targets[reach] = np.stack([act(np.full(18, v)) for v in (-1.0, 0.3, 1.0, 2.0)])
+        env.close()
+    flat, wide = targets[(0.0, 0.0)], targets[(35.0, 25.0)]
+    ctr = np.arange(1, 18, 3)
+    other = np.setdiff1d(np.arange(18), ctr)
+    np.testing.assert_array_equal(wide[:, other], flat[:, other])  # TC, FTi: as before
+    lo, hi = math.radians(-5.0 - 35.0), math.radians(20.0 + 25.0)
+    np.testing.assert_allclose(wide[0, ctr], lo)  # -1 -> act_low - below
+    np.testing.assert_allclose(wide[2, ctr], hi)  # +1 -> act_high + above
+    np.testing.assert_allclose(wide[1, ctr], 0.5 * (hi + lo) + 0.3 * 0.5 * (hi - lo))
+    np.testing.assert_array_equal(wide[3], wide[2])  # clipped at +1
+    with pytest.raises(ValueError, match="ctr_reach"):
+        gym.make("AmosWD06-v0", ctr_reach=(-1.0, 0.0))
+
+
 def test_arena_is_pure_function_of_seed() -> None:
     a1, a2, b = make_arena(5), make_arena(5), make_arena(6)
     np.testing.assert_array_equal(a1.pos, a2.pos)

@@ -7,6 +7,7 @@ import pytest
 
 from amos_gym.contract import leg_layout
 from amos_gym.neural import LocomotionController, SensorDrivenController, build_network
+from amos_gym.neural.motor_stage import REFLEX_REACH
 from amos_gym.neural.network import REFLEX_PRESETS
 
 STANCE_LOAD = 1.0 / 6.0  # a stance foot of WD06 carries about 1 / n_legs of the weight
@@ -39,7 +40,7 @@ def test_presets_add_their_parts_only():
 
 
 def test_searching_reflex_lowers_and_extends_a_leg_without_ground_and_resets_at_swing():
-    free = LocomotionController(6)
+    free = LocomotionController(6, ctr_reach=REFLEX_REACH)  # the same map, no reflexes
     ctrl = LocomotionController(6, reflexes="search")
     c, f = _col(ctrl, "C", "R2"), _col(ctrl, "F", "R2")
     contacts = np.full(6, STANCE_LOAD)
@@ -58,12 +59,12 @@ def test_searching_reflex_lowers_and_extends_a_leg_without_ground_and_resets_at_
             in_swing.append(acc)
     assert len(lower) > 5
     assert min(lower) > 0.0  # CTr lower than without the reflex
-    assert max(extend) > 0.5 and min(extend) > 0.0  # FTi extended
+    assert max(extend) > 0.1 and min(extend) > 0.0  # FTi extended (search_fti A degrees)
     assert len(in_swing) > 10 and max(in_swing) < 0.01  # A (up to ~8) is reset in every swing
 
 
 def test_searching_reflex_does_nothing_with_the_foot_on_the_ground():
-    free = LocomotionController(6)
+    free = LocomotionController(6, ctr_reach=REFLEX_REACH)  # the same map, no reflexes
     ctrl = LocomotionController(6, reflexes="search")
     contacts = np.full(6, STANCE_LOAD)
     diff = max(np.abs(free.step() - ctrl.step(contacts=contacts)).max() for _ in range(200))
@@ -73,7 +74,7 @@ def test_searching_reflex_does_nothing_with_the_foot_on_the_ground():
 def _blocked_swing(reflexes: str = "elevate"):
     """R2's swing is blocked for 6 steps (its foot touches); the foot then hangs free for 12
     steps, then touches down with the reflex-free robot's phase again."""
-    free = LocomotionController(6)
+    free = LocomotionController(6, ctr_reach=REFLEX_REACH)  # the same map, no reflexes
     ctrl = LocomotionController(6, reflexes=reflexes)
     out_free, out, er, blocked = [], [], [], None
     a = free.step()[0]
@@ -110,7 +111,7 @@ def test_elevation_reflex_lifts_and_retracts_a_blocked_leg_for_a_few_steps_then_
 
 
 def test_elevation_reflex_stays_off_in_normal_walking():
-    free = LocomotionController(6)
+    free = LocomotionController(6, ctr_reach=REFLEX_REACH)  # the same map, no reflexes
     ctrl = LocomotionController(6, reflexes="elevate")
     a, worst, diff = free.step()[0], 0.0, 0.0
     for _ in range(300):
