@@ -183,18 +183,22 @@ def _reflex_table() -> list[Parameter]:
            "searching reflex: A += rate (fs + 1) per stance step (from 3 steps into it: the "
            "foot signal's lag), reset at swing "
            "([W] forwardmodel.cpp:109,118,137: A += |e| per 10 Hz step, times 10/25)"),
-        _p("reflex.search_ctr", 0.7, 0.0, 2.0, "chosen",
-           "A -> CTr, times -115/110 (front, middle) or -115/150 (hind) and 0.5 on the front "
-           "legs ([W] motormapping.cpp:139-156, NLC:469-475). The reference shifts the joint "
-           "range by k A degrees: an unloaded middle foot ends a stance about 17 of 30 degrees "
-           "lower. Here the motor neurons are tanh units held near -1 in stance (FTi at a "
-           "pre-activation of about -5.5 in forward walking, I2 = 1), so the gain is chosen "
-           "that a middle foot without ground for a whole stance (A about 8) brings FTi to "
-           "about the middle of its range; the reference's 2/30 per degree (0.067) would need "
-           "seconds"),
-        _p("reflex.search_fti", 0.7, 0.0, 2.0, "chosen",
-           "A -> FTi (toward extension), times 1 and 0.5 on the front legs (k_FTi = 1, "
-           "[W] motormapping.cpp:139-156); as search_ctr"),
+        _p("reflex.search_ctr", 4.0, 0.0, 8.0, "chosen",
+           "searching reflex, motor stage (neural/motor_stage.py): the CTr target is lowered by "
+           "search_ctr k A degrees, k = 115/110 (front, middle) or 115/150 (hind), times 0.5 on "
+           "the front legs ([W] motormapping.cpp:139-156, NLC:469-475: delta = k A degrees, "
+           "the CTr range shifted down), into the env's ctr_reach below the walking range. The "
+           "reference's 1 gives an unloaded middle foot about 9 degrees by the end of the "
+           "gait's 15-step stance (A about 8), a quarter of the 35-degree reach; 4 uses the "
+           "reach within a stance. Sweep 0 / 1 / 2 / 4 (with search_fti) on the train terrains: "
+           "blocks 2 cm 1.18 / 1.21 / 1.12 / 1.27 m, blocks 3 cm 0.79 / 0.85 / 0.84 / 0.88, "
+           "steps 2 cm 0.91 / 0.95 / 1.02 / 0.97, obstacle 0.25 1.01 / 0.93 / 0.91 / 0.94 "
+           "(docs/reflexes.md): a small gain on blocks, none on the obstacle"),
+        _p("reflex.search_fti", 4.0, 0.0, 8.0, "chosen",
+           "searching reflex, motor stage: the FTi target is extended by search_fti A degrees "
+           "(0.5 on the front legs; the reference's k_FTi = 1, [W] motormapping.cpp:139-156): "
+           "as search_ctr (the two together keep the tibia about vertical while the foot "
+           "reaches down)"),
         _p("reflex.swing_gain", 60.0, 5.0, 200.0, "chosen",
            "steepness of the swing detector sigmoid(gain s H14' + bias) of the elevation reflex "
            "(H14' = H14 delayed 3 steps, the lag of the foot signal)"),
@@ -203,31 +207,38 @@ def _reflex_table() -> list[Parameter]:
            "drive stays near 0.45 there for about 8 steps), which opens after the foot signal "
            "has seen the lift-off and closes 5 steps before the CTr neuron lowers the foot; "
            "stands for the reference's 'TC pre-motor rising' ([W] NLC:491-504)"),
-        _p("reflex.elev_steps", 4.0, 1.0, 10.0, "chosen",
+        _p("reflex.elev_steps", 6.0, 1.0, 10.0, "chosen",
            "steps in a row of foot contact during the swing that trigger the elevation reflex. "
-           "The reference triggers at once (one 10 Hz step); in the flat AmosWD06-v0 / WD08 "
-           "scenes the swinging feet of the paper's gait touch the ground for 1 to 3 steps in "
-           "a row (600 steps, seed 0), so 4 (0.16 s) keeps those from lifting the legs"),
+           "The reference triggers at once (one 10 Hz step); the paper gait's swinging feet "
+           "scuff flat ground for 1 to 3 steps in a row and block edges for more, so 6 (0.24 "
+           "s): the sweep of 2..8 on the train terrains (with elev_leak 0) was best at 6 "
+           "(blocks 2 cm 1.03 m vs 0.88 at 4, obstacle 0.25 0.85 vs 0.67; docs/reflexes.md)"),
         _p("reflex.elev_in", 1.0, 0.0, 2.0, "lineage",
            "elevation trace y = x + 0.5 y: trigger x weight ([W] NPL:173-187)"),
-        _p("reflex.elev_leak", elev_leak, 0.0, 0.95, "derived",
-           "elevation trace leak: 0.5 per 10 Hz step ([W] NPL:173-187) ** (10/25); held about "
-           "11 steps (0.43 s) after the trigger ends, as the reference's ~4 steps at 10 Hz"),
+        _p("reflex.elev_leak", 0.0, 0.0, 0.95, "chosen",
+           "elevation trace leak: no hold after the trigger ends. The reference's 0.5 per 10 "
+           "Hz step ([W] NPL:173-187) ** (10/25) = %.3f held the leg up about 11 steps (0.43 s), "
+           "into the next stance (a 15-step stance at 25 Hz), so it stalled the robot: "
+           "the sweep (0.758 / 0.3 / 0) on the train terrains gave blocks 2 cm 0.17 / 0.70 / "
+           "0.88 m (off 0.67), obstacle 0.25 0.12 / 0.58 / 0.67 (off 0.46; docs/reflexes.md)"
+           % elev_leak),
         _p("reflex.elev_gain", 200.0, 20.0, 400.0, "chosen",
            "steepness of the elevation output sigmoid(gain y + bias) (a step in the reference)"),
         _p("reflex.elev_bias", -10.0, -40.0, 0.0, "derived",
            "elevation on while y > -bias / gain = 0.05 ([W] NPL:173-187), with elev_gain 200 "
            "(about 5e-5 at rest)"),
-        _p("reflex.elev_ctr", 5.0, 0.0, 10.0, "chosen",
-           "elevation -> CTr: the reference sets CTr := 1 ([W] motormapping.cpp:181-196); 5 "
-           "drives the CTr neuron (pre-activation in about [-3, 2.5]) to nearly +1 from any phase"),
-        _p("reflex.elev_fti", 6.0, 0.0, 10.0, "chosen",
-           "elevation -> FTi: the reference sets FTi := 0.7 (extended, [W] NLC:495-500); 6 "
-           "brings the FTi neuron from its forward-walking level (-5.5 +- 1, I2 = 1) to about "
-           "+0.5"),
-        _p("reflex.elev_tc", -1.5, -5.0, 0.0, "chosen",
-           "elevation -> TC (back): the reference's TC -= 0.8 ([W] NLC:495-500); -1.5 moves a "
-           "protracting TC neuron (about 0.9) back by about 0.8"),
+        _p("reflex.elev_ctr", 1.0, -1.0, 1.0, "lineage",
+           "elevation reflex, motor stage: the CTr target goes (blended by ER in [0, 1]) to this "
+           "level of the env's extended CTr range, 1 = its top (walking top + ctr_reach above): "
+           "the reference's CTr := 1.0 ([W] motormapping.cpp:181-196)"),
+        _p("reflex.elev_fti", 0.7, -1.0, 1.0, "lineage",
+           "elevation reflex, motor stage: the FTi target goes (blended by ER) to this level of "
+           "the FTi walking range, the reference's FTi := 0.7 ([W] NLC:495-500)"),
+        _p("reflex.elev_tc", 0.0, -2.0, 0.0, "chosen",
+           "elevation reflex, motor stage: TC activation + elev_tc ER (back). The reference's "
+           "TC -= 0.8 ([W] NLC:495-500, with its condition TC angle > 0.4) lost progress on the "
+           "train terrains (elev_steps 6, leak 0: blocks 2 cm 1.03 vs 1.18 m at 0, steps 2 cm "
+           "0.80 vs 0.91, obstacle 0.25 0.85 vs 1.01; docs/reflexes.md), so 0: lift only"),
     ]  # fmt: skip
 
 
