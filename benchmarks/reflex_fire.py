@@ -16,7 +16,7 @@ from amos_gym.control import LocomotionPolicy
 from amos_gym.neural.motor_stage import REFLEX_REACH
 
 sys.path.insert(0, __file__.rsplit("/", 1)[0])
-from reflex_sweep import CONDITIONS  # noqa: E402
+from reflex_sweep import CONDITIONS
 
 
 def fire(robot: str, cond: str, seeds=range(4), steps: int = 500, params=None):
@@ -26,11 +26,18 @@ def fire(robot: str, cond: str, seeds=range(4), steps: int = 500, params=None):
     sr, er = np.zeros(n), np.zeros(n)
     for seed in seeds:
         env = gym.make(
-            env_id, **CONDITIONS[cond], terrain_split="train", sensor_noise=0.05,
+            env_id,
+            **CONDITIONS[cond],
+            terrain_split="train",
+            sensor_noise=0.05,
             ctr_reach=REFLEX_REACH,
         )
-        pol = LocomotionPolicy(robot, reflexes="legs", params=params,
-                               observation_structure=env.unwrapped.observation_structure)
+        pol = LocomotionPolicy(
+            robot,
+            reflexes="legs",
+            params=params,
+            observation_structure=env.unwrapped.observation_structure,
+        )
         obs, _ = env.reset(seed=seed)
         pol.reset(seed)
         for _ in range(steps):
@@ -48,5 +55,6 @@ if __name__ == "__main__":
     robot = sys.argv[1] if len(sys.argv) > 1 else "wd06"
     for cond in sys.argv[2:] or ["flat", "blocks2"]:
         legs, s, e = fire(robot, cond)
-        print(f"{robot} {cond:8s} search " + " ".join(f"{l}:{v:.2f}" for l, v in zip(legs, s)))
-        print(f"{robot} {cond:8s} elevate " + " ".join(f"{l}:{v:.2f}" for l, v in zip(legs, e)))
+        for name, frac in (("search", s), ("elevate", e)):
+            cells = " ".join(f"{leg}:{v:.2f}" for leg, v in zip(legs, frac, strict=True))
+            print(f"{robot} {cond:8s} {name:8s} {cells}")

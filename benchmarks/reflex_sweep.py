@@ -71,11 +71,15 @@ def main() -> None:
         for refl in a.reflexes.split(","):
             t0 = time.time()
             r = False if refl == "off" else refl
-            x = progress(a.robot, cond, a.seconds, r, seeds, sets if r else None, reach if r else None)
+            x = progress(
+                a.robot, cond, a.seconds, r, seeds, sets if r else None, reach if r else None
+            )
             for s, row in zip(sets if r else [{}], x, strict=True):
-                print(f"{a.robot} {cond:8s} {refl:5s} {json.dumps(s):40s} "
-                      f"{row.mean():6.2f} +- {row.std():4.2f}  ({time.time() - t0:.0f} s)",
-                      flush=True)
+                print(
+                    f"{a.robot} {cond:8s} {refl:5s} {json.dumps(s):40s} "
+                    f"{row.mean():6.2f} +- {row.std():4.2f}  ({time.time() - t0:.0f} s)",
+                    flush=True,
+                )
 
 
 if __name__ == "__main__":

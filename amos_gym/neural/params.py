@@ -217,11 +217,11 @@ def _reflex_table() -> list[Parameter]:
            "elevation trace y = x + 0.5 y: trigger x weight ([W] NPL:173-187)"),
         _p("reflex.elev_leak", 0.0, 0.0, 0.95, "chosen",
            "elevation trace leak: no hold after the trigger ends. The reference's 0.5 per 10 "
-           "Hz step ([W] NPL:173-187) ** (10/25) = %.3f held the leg up about 11 steps (0.43 s), "
+           f"Hz step ([W] NPL:173-187) ** (10/25) = {elev_leak:.3f} held the leg up about 11 "
+           "steps (0.43 s), "
            "into the next stance (a 15-step stance at 25 Hz), so it stalled the robot: "
            "the sweep (0.758 / 0.3 / 0) on the train terrains gave blocks 2 cm 0.17 / 0.70 / "
-           "0.88 m (off 0.67), obstacle 0.25 0.12 / 0.58 / 0.67 (off 0.46; docs/reflexes.md)"
-           % elev_leak),
+           "0.88 m (off 0.67), obstacle 0.25 0.12 / 0.58 / 0.67 (off 0.46; docs/reflexes.md)"),
         _p("reflex.elev_gain", 200.0, 20.0, 400.0, "chosen",
            "steepness of the elevation output sigmoid(gain y + bias) (a step in the reference)"),
         _p("reflex.elev_bias", -10.0, -40.0, 0.0, "derived",

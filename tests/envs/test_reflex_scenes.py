@@ -89,7 +89,7 @@ def test_backbone_bends_up_at_a_tall_box_and_down_with_the_front_feet_hanging():
     h = np.full((4, 6), 0.05)  # x -0.3..0.1: under the middle and hind legs, not the front
     down = {r: _run(r, 120, h, (-0.3, -0.3))[0]["bj"] for r in (False, "backbone")}
     print("backbone: BJ max at the box (deg)", {r: round(v.max(), 1) for r, v in up.items()},
-          "BJ min, front feet hanging", {r: round(v.min(), 1) for r, v in down.items()})  # fmt: skip
+          "BJ min, feet hanging", {r: round(v.min(), 1) for r, v in down.items()})  # fmt: skip
     assert abs(up[False]).max() < 1.0 and up["backbone"].max() > 5.0
     assert abs(down[False]).max() < 1.0
     assert down["backbone"].min() < min(-2.5, down[False].min() - 1.5)
