@@ -1,6 +1,7 @@
 """How often each leg reflex fires (fraction of control steps, per leg) on a rough-task
 condition: ``python benchmarks/reflex_fire.py [robot] [cond ...]`` (train split, sensor noise
-0.05, 4 seeds, 20 s). Searching "fires" while its CTr shift k A exceeds 2 degrees, elevation
+0.05, 4 seeds, 20 s). Searching "fires" while its accumulated error A exceeds 2 (a CTr shift
+of about 8 degrees with search_ctr 4), elevation
 while ER > 0.5."""
 
 from __future__ import annotations

@@ -41,13 +41,15 @@ of leg ``L`` (``R1``, ``L2``, ...; group sign ``s`` of :func:`amos_gym.contract.
   sigmoid(20 (SW + (1 - fs) / 2 - 1.5)).
 - ``ER.L.n`` (linear): how many steps in a row it has lasted, ``n(t+1) = g n + g`` (the
   self-connection gated by g through a Modulation: 0 again as soon as g is off).
-- ``ER.L.x`` (sigmoid): the trigger, n >= ``elev_steps`` (4), sigmoid(20 (n - elev_steps +
-  0.5)). The reference triggers at once; in the flat scenes the swinging feet of the paper's
-  gait scuff the ground for 1 to 3 steps in a row, which must not lift them.
+- ``ER.L.x`` (sigmoid): the trigger, n >= ``elev_steps`` (6, tuned on the train terrains),
+  sigmoid(20 (n - elev_steps + 0.5)). The reference triggers at once; the swinging feet of
+  the paper's gait scuff flat ground for 1 to 3 steps in a row, which must not lift them.
 - ``ER.L.y`` (linear): the elevation trace ``y(t+1) = leak y + elev_in x``.
 - ``ER.L`` (sigmoid): the elevation reflex, sigmoid(elev_gain y + elev_bias), on while
-  y > 0.05 (held about 11 steps, 0.43 s, after the trigger ends): in the motor stage
-  (:mod:`.motor_stage`) CTr to the top of the extended range, FTi to 0.7, TC back.
+  y > 0.05 (with the tuned ``elev_leak`` 0 only while the trigger lasts; the reference's
+  leak held it 11 steps into the next stance and stalled the robot): in the motor stage
+  (:mod:`.motor_stage`) CTr to the top of the extended range, FTi to 0.7 (TC back by
+  ``elev_tc``, tuned to 0).
 
 The reflex units drive no motor neuron: the paper gait's neurons stay as they are, and the
 controller's motor stage (:mod:`.motor_stage`) reads ``SR.L`` and ``ER.L`` in the same step and
