@@ -18,7 +18,7 @@ after the leg motors: make the env with ``drive_backbone=True``.
 ``ctr_reach=`` (below, above) degrees is the env's CTr reach (its option ``ctr_reach``): the
 controller's motor stage maps the paper gait onto it unchanged and adds the leg reflexes' range
 shifts (:mod:`amos_gym.neural.motor_stage`). None (default): the leg reflexes'
-``REFLEX_REACH`` (35, 25) with them, else (0, 0). It must be the env's: make the env with
+``REFLEX_REACH`` (35, 10) with them, else (0, 0). It must be the env's: make the env with
 ``ctr_reach=REFLEX_REACH`` for a policy with leg reflexes (``rollout.Task`` and
 ``SensorDrivenPolicy.from_env`` do; a policy cannot see the env's map).
 """

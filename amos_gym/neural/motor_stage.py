@@ -48,14 +48,16 @@ WALKING_RANGES: dict[str, tuple[float, float]] = {
     "C": (-5.0, 20.0),
     "F": (-5.0, 45.0),
 }
-#: The CTr reach of the leg reflexes, (below, above) degrees, chosen from the leg's geometry
-#: (femur 5.5 cm, tibia 5.7 cm, CTr joint range +-75 deg, assets/amos_wd06.xml):
-#: below 35 (CTr to -40 deg): with the FTi extended by as much (the searching reflex's k_FTi = 1
-#: keeps the tibia about vertical) the foot reaches 5.5 (sin 5 - sin -40) = 3.1 cm below its
-#: stance end, one 3 cm block, the highest of the train terrains; above 25 (CTr to 45 deg): with
-#: the FTi at 0.7 the foot rises about 9 cm above the stance end (the walking range's top gives
-#: about 5 cm), over a 4-5 cm step's edge.
-REFLEX_REACH: tuple[float, float] = (35.0, 25.0)
+#: The CTr reach of the leg reflexes, (below, above) degrees (femur 5.5 cm, tibia 5.7 cm,
+#: CTr joint range +-75 deg, assets/amos_wd06.xml; docs/reflexes.md). below 35 (CTr to -40
+#: deg, chosen from the geometry): with the FTi extended by as much (the searching reflex's
+#: k_FTi = 1 keeps the tibia about vertical) the foot reaches 5.5 (sin 5 - sin -40) = 3.1 cm
+#: below its stance end, one 3 cm block, the highest of the train terrains (20 and 50 gave the
+#: same progress there: the train terrains never use more than 20). above 10 (CTr to 30 deg,
+#: tuned): with the FTi at 0.7 the foot rises about 6.7 cm above the stance end (the walking
+#: range's top: about 5 cm), over a 4-5 cm step; the sweep 0 / 5 / 10 / 15 / 25 / 40 on the
+#: train terrains was best at 10 (0: the 0.25 obstacle stops it again).
+REFLEX_REACH: tuple[float, float] = (35.0, 10.0)
 #: The searching reflex's CTr gains (k_CTr; k_FTi = 1) and the front legs' factor ([W]
 #: motormapping.cpp:139-156, NLC:469-475)
 SEARCH_CTR_FRONT_MIDDLE = 115.0 / 110.0

@@ -175,12 +175,12 @@ def _reflex_table() -> list[Parameter]:
         _p("reflex.fs_self", 2.0, 0.0, 4.0, "lineage", "fs self-connection ([W] NPL:135-147)"),
         _p("reflex.stance_gain", 30.0, 5.0, 100.0, "chosen",
            "steepness of the stance detectors sigmoid(-gain s H14 + bias) (and on H14 delayed "
-           "3 steps): near 0 / 1 outside +-0.1 around the threshold"),
+           "2 steps, reflexes.SENSE_DELAY): near 0 / 1 outside +-0.1 around the threshold"),
         _p("reflex.stance_bias", 30.0 * (math.atanh(-0.7) + 0.5) / 5.0, -10.0, 10.0, "derived",
            "stance when s H14 < bias / gain = -0.073: the reference's stance test m_CTr < -0.7 "
            "([W] NLC:364-375) through the default CTr neuron tanh(5 s H14 - 0.5)"),
         _p("reflex.search_rate", 1.0 * _R, 0.0, 2.0, "derived",
-           "searching reflex: A += rate (fs + 1) per stance step (from 3 steps into it: the "
+           "searching reflex: A += rate (fs + 1) per stance step (from 2 steps into it: the "
            "foot signal's lag), reset at swing "
            "([W] forwardmodel.cpp:109,118,137: A += |e| per 10 Hz step, times 10/25)"),
         _p("reflex.search_ctr", 4.0, 0.0, 8.0, "chosen",
@@ -201,7 +201,7 @@ def _reflex_table() -> list[Parameter]:
            "reaches down)"),
         _p("reflex.swing_gain", 60.0, 5.0, 200.0, "chosen",
            "steepness of the swing detector sigmoid(gain s H14' + bias) of the elevation reflex "
-           "(H14' = H14 delayed 3 steps, the lag of the foot signal)"),
+           "(H14' = H14 delayed 2 steps, reflexes.SENSE_DELAY, the lag of the foot signal)"),
         _p("reflex.swing_bias", -24.0, -60.0, 0.0, "chosen",
            "swing when s H14' > -bias / gain = 0.4: the raised middle of the swing (the CTr "
            "drive stays near 0.45 there for about 8 steps), which opens after the foot signal "

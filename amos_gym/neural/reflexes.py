@@ -11,16 +11,17 @@ of leg ``L`` (``R1``, ``L2``, ...; group sign ``s`` of :func:`amos_gym.contract.
   ``rollout.metrics.CONTACT_ON``); the reference's m := +1 if 1 - 2 raw > 0.9 else -1.
 - ``FS.L`` (tanh): the foot signal fs = tanh(5 m + 2 fs), +1 = no contact, -1 = contact
   (the reference's NPL foot preprocessing).
-- ``PH.d1`` .. ``PH.d3`` (linear, shared by the legs): H14 delayed by 1..3 steps, the phase
+- ``PH.d1`` .. ``PH.d2`` (linear, shared by the legs): H14 delayed by 1..2 steps, the phase
   as the foot sensors see it. fs follows the contact input one network step later (FC -> m
   in the step that receives it, m -> fs in the next), the env senses a contact one step after
-  the action and the servos take about one more: fs lags the CTr neuron by about
-  :data:`SENSE_DELAY` = 3 steps (chosen; the in-scene tests may tune it).
+  the action and the servos take about one more: fs lags the CTr neuron by about 3 steps, but
+  :data:`SENSE_DELAY` = 2 (chosen: tuned on the train terrains, docs/reflexes.md; 3 lost
+  0.1-0.3 m of progress on blocks 3 cm, steps 2 cm and the 0.25 obstacle).
 - ``ST.L`` (sigmoid): stance, sigmoid(-stance_gain s H14 + stance_bias). ``s H14`` is what
   drives the leg's CTr motor neuron (motor.py), so ST is 1 while that neuron holds the leg
   down (stance) and 0 while it lifts it; it updates in the same step as the CTr neuron. The
   threshold is the reference's stance test m_CTr < -0.7 mapped through the default CTr neuron.
-  ``STd.L``: the same test on the delayed phase ``PH.d3``.
+  ``STd.L``: the same test on the delayed phase ``PH.d2``.
 - ``SR.L.e`` (linear): the error e = fs + 1 (0 with the foot down, 2 without) while the foot
   should be down, ``e(t+1) = STd (fs + 1)``.
 - ``SR.L`` (linear): the searching reflex's accumulated error A,
@@ -36,7 +37,7 @@ of leg ``L`` (``R1``, ``L2``, ...; group sign ``s`` of :func:`amos_gym.contract.
   (and shifts its threshold by < 0.03 after 20), as the reference switches its reflexes on
   only after a start ([P] NLC:3329-3331).
 - ``SW.L`` (sigmoid): the raised part of the swing on the delayed phase,
-  sigmoid(swing_gain s PH.d3 + swing_bias + 120 (PH.start - 1)).
+  sigmoid(swing_gain s PH.d2 + swing_bias + 120 (PH.start - 1)).
 - ``ER.L.g`` (sigmoid): a contact during the swing (a blocked swing?), the AND
   sigmoid(20 (SW + (1 - fs) / 2 - 1.5)).
 - ``ER.L.n`` (linear): how many steps in a row it has lasted, ``n(t+1) = g n + g`` (the
@@ -71,7 +72,7 @@ MODULE = "reflex"
 CONTACT_GAIN = 500.0
 KINDS = ("search", "elevate")
 #: steps by which the foot signal lags the CTr motor neuron (see the module docstring)
-SENSE_DELAY = 3
+SENSE_DELAY = 2
 #: the delayed phase: H14 through SENSE_DELAY linear units
 DELAYED_PHASE = f"PH.d{SENSE_DELAY}"
 #: the start-up gate: leak and weight (chosen, see the module docstring)

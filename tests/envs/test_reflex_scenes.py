@@ -64,18 +64,21 @@ def test_searching_reflex_reaches_down_into_a_hole():
 
 
 def test_elevation_reflex_lifts_a_leg_over_a_step():
-    """A 4.5 cm wall across the lane in front of the front legs: with the elevation reflex the
-    front legs' CTr targets rise above the walking range's top and the feet rise higher."""
-    place = (np.full((2, 6), 0.045), (0.23, -0.3))
-    runs = {r: _run(r, 100, place=place)[0] for r in (False, "elevate")}
+    """A 4.5 cm wall across the lane in front of the front legs (250 steps, 10 s): with the
+    elevation reflex the front legs' CTr targets rise above the walking range's top and the
+    front feet get onto the wall; without it they never do."""
+    wall = 0.045
+    place = (np.full((2, 6), wall), (0.23, -0.3))
+    runs = {r: _run(r, 250, place=place)[0] for r in (False, "elevate")}
     top = WALKING_RANGES["C"][1]
     front = [0, 3]  # R1, L1
     ctr = {r: runs[r]["ctr"][:, front].max() for r in runs}
-    z = {r: runs[r]["z"][:, front].max() for r in runs}
+    on = {r: (runs[r]["z"][:, front] > wall + 0.005).mean() for r in runs}
     print("step: max front CTr target (deg)", {r: round(v, 1) for r, v in ctr.items()},
-          "max front foot z (cm)", {r: round(100 * v, 2) for r, v in z.items()})  # fmt: skip
+          "front feet above the wall (fraction of steps)",
+          {r: round(v, 3) for r, v in on.items()})  # fmt: skip
     assert ctr[False] <= top + 1e-6 < ctr["elevate"]
-    assert z["elevate"] > z[False] + 0.005
+    assert on[False] == 0.0 and on["elevate"] > 0.2
 
 
 def test_backbone_bends_up_at_a_tall_box_and_down_with_the_front_feet_hanging():

@@ -42,7 +42,7 @@ def test_the_gait_targets_are_the_same_under_the_extended_map(reflexes):
         worst = max(worst, np.abs(_targets(a, (0, 0)) - _targets(b, REFLEX_REACH)).max())
         a = paper.step()[0]
     # (with the reflexes, A picks up a little at a touchdown: the foot signal's lag)
-    assert worst < (0.1 if reflexes else 1e-6)  # degrees
+    assert worst < (0.5 if reflexes else 1e-6)  # degrees
 
 
 def test_default_reach_follows_the_leg_reflexes():

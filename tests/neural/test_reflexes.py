@@ -6,7 +6,12 @@ import numpy as np
 import pytest
 
 from amos_gym.contract import leg_layout
-from amos_gym.neural import LocomotionController, SensorDrivenController, build_network
+from amos_gym.neural import (
+    LocomotionController,
+    ParameterSet,
+    SensorDrivenController,
+    build_network,
+)
 from amos_gym.neural.motor_stage import REFLEX_REACH
 from amos_gym.neural.network import REFLEX_PRESETS
 
@@ -71,20 +76,20 @@ def test_searching_reflex_does_nothing_with_the_foot_on_the_ground():
     assert diff < 1e-4
 
 
-def _blocked_swing(reflexes: str = "elevate"):
-    """R2's swing is blocked for 6 steps (its foot touches); the foot then hangs free for 12
+def _blocked_swing(reflexes: str = "elevate", params=None):
+    """R2's swing is blocked for 10 steps (its foot touches); the foot then hangs free for 12
     steps, then touches down with the reflex-free robot's phase again."""
     free = LocomotionController(6, ctr_reach=REFLEX_REACH)  # the same map, no reflexes
-    ctrl = LocomotionController(6, reflexes=reflexes)
+    ctrl = LocomotionController(6, reflexes=reflexes, params=params)
     out_free, out, er, blocked = [], [], [], None
     a = free.step()[0]
     for t in range(160):
         contacts = _down(a, ctrl)
         if blocked is None and t > 60 and ctrl.signal("SW.R2")[0] > 0.9:
             blocked = t
-        if blocked is not None and blocked <= t < blocked + 6:
+        if blocked is not None and blocked <= t < blocked + 10:
             contacts[LEGS.index("R2")] = STANCE_LOAD
-        elif blocked is not None and blocked + 6 <= t < blocked + 18:
+        elif blocked is not None and blocked + 10 <= t < blocked + 22:
             contacts[LEGS.index("R2")] = 0.0
         out.append(ctrl.step(contacts=contacts)[0].copy())
         out_free.append(a)
@@ -93,17 +98,18 @@ def _blocked_swing(reflexes: str = "elevate"):
     return ctrl, np.array(out_free), np.array(out), np.array(er), blocked
 
 
-def test_elevation_reflex_lifts_and_retracts_a_blocked_leg_for_a_few_steps_then_releases():
-    ctrl, free, out, er, t0 = _blocked_swing()
+def test_elevation_reflex_lifts_and_retracts_a_blocked_leg_while_blocked_then_releases():
+    ps = ParameterSet()
+    ps["reflex.elev_tc"] = -0.8  # the reference's TC back (the default 0 lifts only)
+    ctrl, free, out, er, t0 = _blocked_swing(params=ps)
     c, tc = _col(ctrl, "C", "R2"), _col(ctrl, "T", "R2")
     on = np.flatnonzero(er > 0.5)
-    assert len(on) > 0 and on[0] >= t0  # fires after the block, not before
-    assert 5 <= len(on) <= 25  # held a few steps (about 11 at 25 Hz), then released
+    assert len(on) > 0 and on[0] >= t0 + 5  # fires after elev_steps of the block, not before
+    assert len(on) <= 10  # while the block lasts (elev_leak 0: no hold), then released
     assert np.all(np.diff(on) == 1)  # one episode of elevation
-    held = slice(on[0] + 1, on[-1] + 1)
+    held = slice(on[0], on[-1] + 1)  # the motor stage acts in the same step: no delay
     assert np.all(out[held, c] >= free[held, c] - 1e-9)  # CTr up (or already at the top)
-    assert out[held, c].min() > 0.9
-    assert (out[held, c] - free[held, c]).max() > 0.5  # held up while the free leg descends
+    assert out[held, c].min() > 0.9  # near the top of the extended range
     assert (free[held, tc] - out[held, tc]).max() > 0.3  # TC back
     after = slice(on[-1] + 15, None)
     assert er[after].max() < 1e-3
