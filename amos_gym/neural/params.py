@@ -183,18 +183,19 @@ def _reflex_table() -> list[Parameter]:
            "searching reflex: A += rate (fs + 1) per stance step (from 2 steps into it: the "
            "foot signal's lag), reset at swing "
            "([W] forwardmodel.cpp:109,118,137: A += |e| per 10 Hz step, times 10/25)"),
-        _p("reflex.search_ctr", 4.0, 0.0, 8.0, "chosen",
+        _p("reflex.search_ctr", 3.0, 0.0, 8.0, "chosen",
            "searching reflex, motor stage (neural/motor_stage.py): the CTr target is lowered by "
            "search_ctr k A degrees, k = 115/110 (front, middle) or 115/150 (hind), times 0.5 on "
            "the front legs ([W] motormapping.cpp:139-156, NLC:469-475: delta = k A degrees, "
            "the CTr range shifted down), into the env's ctr_reach below the walking range. The "
            "reference's 1 gives an unloaded middle foot about 9 degrees by the end of the "
-           "gait's 15-step stance (A about 8), a quarter of the 35-degree reach; 4 uses the "
-           "reach within a stance. Sweep 0 / 1 / 2 / 4 (with search_fti) on the train terrains: "
-           "blocks 2 cm 1.18 / 1.21 / 1.12 / 1.27 m, blocks 3 cm 0.79 / 0.85 / 0.84 / 0.88, "
-           "steps 2 cm 0.91 / 0.95 / 1.02 / 0.97, obstacle 0.25 1.01 / 0.93 / 0.91 / 0.94 "
-           "(docs/reflexes.md): a small gain on blocks, none on the obstacle"),
-        _p("reflex.search_fti", 4.0, 0.0, 8.0, "chosen",
+           "gait's 15-step stance (A about 8), 3 about 25. Sweep 0 / 1 / 2 / 3 / 4 (with "
+           "search_fti; final delay and reach) on the train terrains, mean over blocks 1-3 cm, "
+           "steps 2 cm, obstacle 0.25: WD06 1.23 / 1.22 / 1.25 / 1.23 / 1.25 m, WD08 1.01 / "
+           "0.98 / 0.99 / 0.97 / 0.97 (docs/reflexes.md): within the seed spread on WD06, a "
+           "2-4 % loss on WD08 for any gain > 0; 3 is the smallest of these with which the foot "
+           "touches the floor of the 4 cm hole within the stance (scene test; 2: contact 0.02)"),
+        _p("reflex.search_fti", 3.0, 0.0, 8.0, "chosen",
            "searching reflex, motor stage: the FTi target is extended by search_fti A degrees "
            "(0.5 on the front legs; the reference's k_FTi = 1, [W] motormapping.cpp:139-156): "
            "as search_ctr (the two together keep the tibia about vertical while the foot "
