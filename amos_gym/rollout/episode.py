@@ -22,6 +22,22 @@ from amos_gym.rollout.trace import Trace
 _ROW = np.zeros(1, dtype=np.intp)
 
 
+def check_reach(env: gym.Env, policy: Any) -> None:
+    """ValueError if ``policy``'s controller writes its actions for another CTr map than
+    ``env``'s (the option ``ctr_reach``; the leg reflexes' motor stage needs the env's)."""
+    ctrl = getattr(policy, "controller", None)
+    want = getattr(ctrl, "ctr_reach", None)
+    rows = getattr(env.unwrapped, "rows", None)
+    have = getattr(getattr(rows, "scenario", None), "ctr_reach", None)
+    if want is not None and have is not None and tuple(want) != tuple(have):
+        raise ValueError(
+            f"the policy's controller maps its actions for ctr_reach={tuple(want)} but the env "
+            f"has ctr_reach={tuple(have)}: make the env with ctr_reach={tuple(want)} (the leg "
+            "reflexes imply motor_stage.REFLEX_REACH) or give the policy ctr_reach="
+            f"{tuple(have)}"
+        )
+
+
 def run_episode(
     env: gym.Env,
     policy: Any,
@@ -44,6 +60,7 @@ def run_episode(
     ``observations`` records the observation groups; a policy whose controller has
     ``preprocessing()`` (the sensor-driven one) has its NP1..NP4 and I1..I5 signals recorded.
     """
+    check_reach(env, policy)
     obs, info = env.reset(seed=seed, options=dict(options) if options else None)
     policy.reset()
     structure = env.unwrapped.observation_structure if observations else None

@@ -62,3 +62,19 @@ def test_task_gives_the_env_and_the_policy_one_reach():
     kw = {"ctr_reach": (10.0, 5.0)}
     own = Task("AmosWD06-v0", 1.0, "forward", env_kwargs=kw, reflexes="legs")
     assert own.ctr_reach == (10.0, 5.0)
+
+
+def test_run_episode_rejects_a_policy_for_another_reach():
+    import gymnasium as gym
+
+    from amos_gym.control import LocomotionPolicy
+    from amos_gym.rollout import run_episode
+
+    env = gym.make("AmosWD06-v0")  # ctr_reach (0, 0)
+    with pytest.raises(ValueError, match="ctr_reach"):
+        run_episode(env, LocomotionPolicy("wd06", reflexes="legs"), 0, 2)
+    env.close()
+    env = gym.make("AmosWD06-v0", ctr_reach=REFLEX_REACH)
+    trace = run_episode(env, LocomotionPolicy("wd06", reflexes="legs"), 0, 2)
+    assert trace is not None  # the same reach: runs
+    env.close()
