@@ -20,7 +20,8 @@ controller's motor stage maps the paper gait onto it unchanged and adds the leg 
 shifts (:mod:`amos_gym.neural.motor_stage`). None (default): the leg reflexes'
 ``REFLEX_REACH`` (35, 10) with them, else (0, 0). It must be the env's: make the env with
 ``ctr_reach=REFLEX_REACH`` for a policy with leg reflexes (``rollout.Task`` and
-``SensorDrivenPolicy.from_env`` do; a policy cannot see the env's map).
+``SensorDrivenPolicy.from_env`` do; a policy cannot see the env's map, and
+``rollout.run_episode`` raises for a mismatch).
 """
 
 from __future__ import annotations
