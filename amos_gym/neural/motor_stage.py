@@ -18,7 +18,7 @@ stage, the last of the controller, writes the actions for it:
    ``elev_ctr`` of the *extended* range (1: its top), FTi ``q := (1 - E) q + E q_F`` with q_F
    the level ``elev_fti`` of the walking range (the reference's 0.7), TC ``m += E elev_tc``
    (the reference's TC -= 0.8; its condition "TC angle > 0.4" is left out: the controller
-   reads no joint angles);
+   reads no joint angles; the default elev_tc is 0, tuned: the retraction lost progress);
 4. back to actions: CTr through the extended map, ``a = (q - mid') / half'``, T and F through
    the walking map; the env clips to [-1, 1] (the joint's reach).
 
@@ -26,8 +26,9 @@ The stage reads the reflex units of the *same* network step as the motor neurons
 computed from the previous state), so it adds no delay: the reflexes act one step earlier than
 synapses into the motor neurons would (those would be read a step later), and the paper gait's
 targets are exact (step 1 is the identity on the gait with the reflex units at 0). The reflex
-units stay in the one network graph; only this affine map (and the elevation's blend) is
-outside it, with its numbers from the controller's ``ParameterSet`` row (evolvable as any).
+units stay in the one network graph; only this affine map (and the elevation's blend, a
+product, which a linear output unit could not express) is outside it, with its numbers from
+the controller's ``ParameterSet`` row (evolvable as any).
 Missing units (a structure edit removed ``SR.L`` / ``ER.L``) are skipped.
 """
 
