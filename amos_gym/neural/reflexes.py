@@ -11,43 +11,50 @@ of leg ``L`` (``R1``, ``L2``, ...; group sign ``s`` of :func:`amos_gym.contract.
   ``rollout.metrics.CONTACT_ON``); the reference's m := +1 if 1 - 2 raw > 0.9 else -1.
 - ``FS.L`` (tanh): the foot signal fs = tanh(5 m + 2 fs), +1 = no contact, -1 = contact
   (the reference's NPL foot preprocessing).
-- ``PH.d1`` .. ``PH.d3`` (linear, shared by the legs): H14 delayed by 1..3 steps, the phase
+- ``PH.d1`` .. ``PH.d2`` (linear, shared by the legs): H14 delayed by 1..2 steps, the phase
   as the foot sensors see it. fs follows the contact input one network step later (FC -> m
   in the step that receives it, m -> fs in the next), the env senses a contact one step after
-  the action and the servos take about one more: fs lags the CTr neuron by about
-  :data:`SENSE_DELAY` = 3 steps (chosen; the in-scene tests may tune it).
+  the action and the servos take about one more: fs lags the CTr neuron by about 3 steps, but
+  :data:`SENSE_DELAY` = 2 (chosen: tuned on the train terrains, docs/reflexes.md; 3 lost
+  0.1-0.3 m of progress on blocks 3 cm, steps 2 cm and the 0.25 obstacle).
 - ``ST.L`` (sigmoid): stance, sigmoid(-stance_gain s H14 + stance_bias). ``s H14`` is what
   drives the leg's CTr motor neuron (motor.py), so ST is 1 while that neuron holds the leg
   down (stance) and 0 while it lifts it; it updates in the same step as the CTr neuron. The
   threshold is the reference's stance test m_CTr < -0.7 mapped through the default CTr neuron.
-  ``STd.L``: the same test on the delayed phase ``PH.d3``.
+  ``STd.L``: the same test on the delayed phase ``PH.d2``.
 - ``SR.L.e`` (linear): the error e = fs + 1 (0 with the foot down, 2 without) while the foot
   should be down, ``e(t+1) = STd (fs + 1)``.
 - ``SR.L`` (linear): the searching reflex's accumulated error A,
   ``A(t+1) = ST A + rate ST e``: the self-connection (weight 0) and the error input are gated
   by ST through :class:`~amos_gym.neural.graph.Modulation` (effective weight ``w + g o_m``),
   so A sums the error over the stance and is 0 again at the first swing step of the CTr
-  neuron. A drives the leg's CTr neuron down and its FTi neuron toward extension, with the
-  reference's relative sizes (CTr 115/110 front and middle, 115/150 hind; FTi 1; front legs
-  0.5).
+  neuron. A lowers the leg's CTr target and extends its FTi target by k A degrees in the
+  controller's motor stage (:mod:`.motor_stage`, the reference's motor mapping; CTr 115/110
+  front and middle, 115/150 hind; FTi 1; front legs 0.5).
 - ``PH.start`` (linear, shared): 0 at rest, ``1 - 0.8^t`` after t steps. The PSN's first
   steps from rest flip both leg groups up and down once (a 3-step transient that no foot
   follows); ``120 (PH.start - 1)`` in the swing detector keeps it off for the first 6 steps
   (and shifts its threshold by < 0.03 after 20), as the reference switches its reflexes on
   only after a start ([P] NLC:3329-3331).
 - ``SW.L`` (sigmoid): the raised part of the swing on the delayed phase,
-  sigmoid(swing_gain s PH.d3 + swing_bias + 120 (PH.start - 1)).
+  sigmoid(swing_gain s PH.d2 + swing_bias + 120 (PH.start - 1)).
 - ``ER.L.g`` (sigmoid): a contact during the swing (a blocked swing?), the AND
   sigmoid(20 (SW + (1 - fs) / 2 - 1.5)).
 - ``ER.L.n`` (linear): how many steps in a row it has lasted, ``n(t+1) = g n + g`` (the
   self-connection gated by g through a Modulation: 0 again as soon as g is off).
-- ``ER.L.x`` (sigmoid): the trigger, n >= ``elev_steps`` (4), sigmoid(20 (n - elev_steps +
-  0.5)). The reference triggers at once; in the flat scenes the swinging feet of the paper's
-  gait scuff the ground for 1 to 3 steps in a row, which must not lift them.
+- ``ER.L.x`` (sigmoid): the trigger, n >= ``elev_steps`` (6, tuned on the train terrains),
+  sigmoid(20 (n - elev_steps + 0.5)). The reference triggers at once; the swinging feet of
+  the paper's gait scuff flat ground for 1 to 3 steps in a row, which must not lift them.
 - ``ER.L.y`` (linear): the elevation trace ``y(t+1) = leak y + elev_in x``.
 - ``ER.L`` (sigmoid): the elevation reflex, sigmoid(elev_gain y + elev_bias), on while
-  y > 0.05 (held about 11 steps, 0.43 s, after the trigger ends): CTr up, FTi extended, TC
-  back.
+  y > 0.05 (with the tuned ``elev_leak`` 0 only while the trigger lasts; the reference's
+  leak held it 11 steps into the next stance and stalled the robot): in the motor stage
+  (:mod:`.motor_stage`) CTr to the top of the extended range, FTi to 0.7 (TC back by
+  ``elev_tc``, tuned to 0).
+
+The reflex units drive no motor neuron: the paper gait's neurons stay as they are, and the
+controller's motor stage (:mod:`.motor_stage`) reads ``SR.L`` and ``ER.L`` in the same step and
+shifts the joint targets in degrees, as AMOS II's motor mapping shifts its ranges.
 
 All step counts of the reference (10 Hz) are rescaled to the 25 Hz control rate (see the
 ``reflex.*`` notes). With both reflexes off nothing here is built (``build_network``).
@@ -63,13 +70,9 @@ from amos_gym.neural.graph import Network, Ref
 MODULE = "reflex"
 #: steepness of the contact binarisation (a fixed step: not searched)
 CONTACT_GAIN = 500.0
-#: the reference's CTr gains of the searching reflex (k_CTr; k_FTi = 1) and the front factor
-SEARCH_CTR_FRONT_MIDDLE = 115.0 / 110.0
-SEARCH_CTR_HIND = 115.0 / 150.0
-SEARCH_FRONT = 0.5
 KINDS = ("search", "elevate")
 #: steps by which the foot signal lags the CTr motor neuron (see the module docstring)
-SENSE_DELAY = 3
+SENSE_DELAY = 2
 #: the delayed phase: H14 through SENSE_DELAY linear units
 DELAYED_PHASE = f"PH.d{SENSE_DELAY}"
 #: the start-up gate: leak and weight (chosen, see the module docstring)
@@ -168,11 +171,6 @@ def _searching(net: Network, leg: Leg, legs: int) -> None:
     net.modulate(a, a, st, 1.0)
     net.connect(e, a, 0.0, MODULE)
     net.modulate(e, a, st, "reflex.search_rate")
-    hind = leg.index == legs // 2
-    k_ctr = SEARCH_CTR_HIND if hind else SEARCH_CTR_FRONT_MIDDLE
-    front = SEARCH_FRONT if leg.front else 1.0
-    net.connect(a, leg.motor("C"), Ref("reflex.search_ctr", -k_ctr * front), MODULE)
-    net.connect(a, leg.motor("F"), Ref("reflex.search_fti", front), MODULE)
 
 
 def _elevation(net: Network, leg: Leg) -> None:
@@ -196,9 +194,6 @@ def _elevation(net: Network, leg: Leg) -> None:
     net.connect(x, y, "reflex.elev_in", MODULE)
     net.add_neuron(e, "sigmoid", "reflex.elev_bias", MODULE)
     net.connect(y, e, "reflex.elev_gain", MODULE)
-    net.connect(e, leg.motor("C"), "reflex.elev_ctr", MODULE)
-    net.connect(e, leg.motor("F"), "reflex.elev_fti", MODULE)
-    net.connect(e, leg.motor("T"), "reflex.elev_tc", MODULE)
 
 
 def add_leg_reflexes(net: Network, legs: int, kinds: Iterable[str] = KINDS) -> None:
