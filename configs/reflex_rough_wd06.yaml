@@ -5,7 +5,7 @@
 # Fitness: final trunk x (m) minus 0.5 per fall. Report: the "evolved" rows of docs/terrain.md
 # (python -m amos_gym.experiments.terrain --out docs/terrain reads evolve_wd06/best.json).
 # amos evolve configs/reflex_rough_wd06.yaml --out docs/terrain/evolve_wd06
-# Budget: 80 generations x 12 candidates x 4 seeds x 20 s (960k env steps); measured 6.6-7.6 s
+# Budget: 80 generations x 12 candidates x 4 seeds x 20 s (1.92M env steps of training episodes, 500 per 20 s episode, plus the held-out checks); measured 6.6-7.6 s
 # per generation (process backend, 2 workers, 2 cores, a 2-generation smoke run): about 9-10 min.
 name: reflex_rough_wd06
 seed: 0

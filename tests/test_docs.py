@@ -72,3 +72,13 @@ def test_evolution_doc_obstacle_rows_are_measured() -> None:
             or line.startswith("| memoryless")
         ):
             assert line in text
+
+
+def test_terrain_doc_paper_blocks_row_is_measured() -> None:
+    """One row of docs/terrain.md (WD06, the paper's gait on 2 cm blocks, every held-out seed)."""
+    from amos_gym.experiments import terrain, terrain_report
+
+    p = terrain.run_point(
+        "wd06", terrain.Controller("paper"), "blocks", 0.02, 40.0, terrain.SEEDS, terrain.NOISE
+    )
+    assert terrain_report.point_row(p) in (REPO / "docs" / "terrain.md").read_text()
