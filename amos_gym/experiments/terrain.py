@@ -234,12 +234,20 @@ def mean_ci(values: Sequence[float]) -> tuple[float, float, float]:
     return m, float(ci.low), float(ci.high)
 
 
-def summarize(per_seed: Mapping[str, Sequence[float]]) -> dict[str, Any]:
-    """A point's numbers from its per-seed values."""
+def summarize(per_seed: Mapping[str, Sequence[float]], seconds: float) -> dict[str, Any]:
+    """A point's numbers from its per-seed values. ``progress``: the trunk's final x over the
+    task's whole ``seconds`` (an episode that ended early, by a fall or off the track, keeps
+    the x it reached); ``speed``: the mean forward velocity over the steps an episode ran;
+    ``failures``: episodes that fell or left the track."""
     v, lo, hi = mean_ci(per_seed["forward_velocity"])
+    g, glo, ghi = mean_ci([x / seconds for x in per_seed["x_position"]])
     f, flo, fhi = mean_ci(per_seed["fell"])
+    bad = [max(a, b) for a, b in zip(per_seed["fell"], per_seed["off_track"], strict=True)]
+    e, elo, ehi = mean_ci(bad)
     return {
+        "progress": {"mean": g, "ci": [glo, ghi]},
         "speed": {"mean": v, "ci": [lo, hi]},
+        "failures": {"fraction": e, "ci": [elo, ehi], "count": int(np.sum(bad))},
         "falls": {"fraction": f, "ci": [flo, fhi], "count": int(np.sum(per_seed["fell"]))},
         "stuck_time": float(np.mean(per_seed["stuck_time"])),
         "cost_of_transport": float(np.mean(per_seed["cost_of_transport"])),
@@ -291,7 +299,7 @@ def run_point(
         "seconds": float(seconds),
         "seeds": [int(s) for s in seeds],
         "per_seed": per_seed,
-        **summarize(per_seed),
+        **summarize(per_seed, float(seconds)),
         "wall_time": ev.wall_time,
     }
 

@@ -80,20 +80,23 @@ def _kinds(results: Mapping[str, Any]) -> list[str]:
 
 
 def point_row(p: Mapping[str, Any]) -> str:
-    """One table row: level, controller, speed [CI] (cm/s), falls, stuck (s), CoT, off track."""
+    """One table row: level, controller, progress [CI] (cm/s), walking speed (cm/s), falls,
+    off track, stuck (s), CoT."""
     n = len(p["seeds"])
     off = round(p["off_track"] * n)
     return (
         f"| {level_text(p['kind'], p['level'])} | {p['controller']} | "
-        f"{_ci(p['speed'], scale=100)} | {p['falls']['count']}/{n} | {p['stuck_time']:.1f} | "
-        f"{p['cost_of_transport']:.1f} | {off}/{n} |"
+        f"{_ci(p['progress'], scale=100)} | {100 * p['speed']['mean']:.2f} | "
+        f"{p['falls']['count']}/{n} | {off}/{n} | {p['stuck_time']:.1f} | "
+        f"{p['cost_of_transport']:.1f} |"
     )
 
 
 def point_table(results: Mapping[str, Any], robot: str, kind: str) -> str:
     rows = [
-        "| level | controller | speed (cm/s) [95 % CI] | falls | stuck (s) | CoT | off track |",
-        "|---|---|---:|---:|---:|---:|---:|",
+        "| level | controller | progress (cm/s) [95 % CI] | walking speed (cm/s) | falls | "
+        "off track | stuck (s) | CoT |",
+        "|---|---|---:|---:|---:|---:|---:|---:|",
     ]
     for level in results["conditions"]["levels"][kind]:
         for name in _names(results, robot):
@@ -106,20 +109,23 @@ def point_table(results: Mapping[str, Any], robot: str, kind: str) -> str:
 
 # --------------------------------------------------------------------------- findings
 def _sentence(results: Mapping[str, Any], robot: str, name: str, kind: str, what: str) -> str:
-    """One finding: ``name`` against the paper's on ``kind`` for speed or falls."""
+    """One finding: ``name`` against the paper's on ``kind`` for progress or failures."""
     groups: dict[str, list[str]] = {"help": [], "hurt": [], "no difference": []}
     for level in results["conditions"]["levels"][kind]:
         (a,) = _points(results, robot=robot, kind=kind, level=level, controller=name)
         (b,) = _points(results, robot=robot, kind=kind, level=level, controller="paper")
         lv = level_text(kind, level)
-        if what == "speed":
-            v = verdict(a["speed"]["ci"], b["speed"]["ci"], higher_is_better=True)
-            cite = f"{lv}: {_ci(a['speed'], scale=100)} vs {_ci(b['speed'], scale=100)} cm/s"
+        if what == "progress":
+            v = verdict(a["progress"]["ci"], b["progress"]["ci"], higher_is_better=True)
+            cite = f"{lv}: {_ci(a['progress'], scale=100)} vs {_ci(b['progress'], scale=100)} cm/s"
         else:
-            v = verdict(a["falls"]["ci"], b["falls"]["ci"], higher_is_better=False)
-            cite = f"{lv}: {_ci(a['falls'], 'fraction')} vs {_ci(b['falls'], 'fraction')}"
+            v = verdict(a["failures"]["ci"], b["failures"]["ci"], higher_is_better=False)
+            cite = f"{lv}: {_ci(a['failures'], 'fraction')} vs {_ci(b['failures'], 'fraction')}"
         groups[v].append(cite if v != "no difference" else lv)
-    words = {"speed": ("faster", "slower"), "falls": ("fewer falls", "more falls")}[what]
+    words = {
+        "progress": ("more progress", "less progress"),
+        "failures": ("fewer falls and exits", "more falls and exits"),
+    }[what]
     parts = []
     if groups["help"]:
         parts.append(f"help ({words[0]}) at " + "; ".join(groups["help"]))
@@ -132,12 +138,12 @@ def _sentence(results: Mapping[str, Any], robot: str, name: str, kind: str, what
 
 def findings(results: Mapping[str, Any]) -> list[str]:
     """The generated findings: every non-paper controller against the paper's, per robot, kind
-    and measure (speed, falls), by :func:`verdict`."""
+    and measure (progress; failures: falls or leaving the track), by :func:`verdict`."""
     out = []
     for robot in results["controllers"]:
         for name in _names(results, robot)[1:]:
             for kind in _kinds(results):
-                for what in ("speed", "falls"):
+                for what in ("progress", "failures"):
                     out.append(_sentence(results, robot, name, kind, what))
     return out
 
@@ -256,13 +262,15 @@ def markdown(results: Mapping[str, Any], images: str = "terrain") -> str:
         f"- Leg length (femur + tibia, the unit of obstacle heights, `L`): {ll}.",
         "- Controllers: " + _controllers_text(results) + ".",
         *_no_runs(results),
-        "- Speed: mean forward velocity of an episode (over the steps it ran: an episode "
-        "ended off the track or by a fall counts its speed until then), its mean and 95 % CI "
-        "over the seeds "
+        "- Progress: the trunk's final x over the whole episode length (an episode that "
+        "ended early, by a fall or off the track, keeps the x it reached), its mean and 95 % "
+        "CI over the seeds "
         f"(`scipy.stats.bootstrap`, percentile, {c['bootstrap']['n_resamples']} resamples, "
-        f"seed {c['bootstrap']['seed']}). Falls: episodes with UD > 0.75. Stuck: s stuck "
-        "(`envs.stuck`), mean. CoT: cost of transport, mean. Off track: episodes ended by the "
-        "trunk leaving the lane (|y| > 0.3 m) without a fall.",
+        f"seed {c['bootstrap']['seed']}). Walking speed: the mean forward velocity over the "
+        "steps an episode ran (it does not count an early end), mean over the seeds. Falls: "
+        "episodes with UD > 0.75. Off track: episodes ended by the trunk leaving the lane "
+        "(|y| > 0.3 m) without a fall; failures are falls and exits together. Stuck: s stuck "
+        "(`envs.stuck`), mean. CoT: cost of transport, mean.",
         "",
         f"![speed and falls]({images}/speed_falls.png)",
         "",
@@ -339,8 +347,9 @@ def write_markdown(results: Mapping[str, Any], path: str | Path, images: str = "
 
 # --------------------------------------------------------------------------- figures
 def speed_falls_figure(results: Mapping[str, Any], path: str | Path | None = None):
-    """Speed (with its CI band) and fall fraction against the level, per kind (columns), robot
-    (rows) and controller; saved to ``path`` when given."""
+    """Progress speed (with its CI band) and the fraction of episodes that fell or left the
+    track against the level, per kind (columns), robot (rows) and controller; saved to
+    ``path`` when given."""
     import matplotlib
 
     if path is not None:
@@ -361,18 +370,18 @@ def speed_falls_figure(results: Mapping[str, Any], path: str | Path | None = Non
                     key=lambda p: p["level"],
                 )
                 x = [_level_x(kind, p["level"]) for p in ps]
-                v = np.array([[p["speed"]["mean"], *p["speed"]["ci"]] for p in ps]) * 100
+                v = np.array([[p["progress"]["mean"], *p["progress"]["ci"]] for p in ps]) * 100
                 col = COLORS.get(name, "k")
                 ax.plot(x, v[:, 0], "o-", color=col, label=name)
                 ax.fill_between(x, v[:, 1], v[:, 2], color=col, alpha=0.2)
-                twin.plot(x, [p["falls"]["fraction"] for p in ps], "x--", color=col)
+                twin.plot(x, [p["failures"]["fraction"] for p in ps], "x--", color=col)
             twin.set_ylim(-0.05, 1.05)
             ax.set_title(f"{robot.upper()}: {KIND_TITLES[kind]}", fontsize=9)
             ax.set_xlabel(KIND_AXES[kind], fontsize=8)
             if j == 0:
-                ax.set_ylabel("speed (cm/s), band: 95 % CI", fontsize=8)
+                ax.set_ylabel("progress (cm/s), band: 95 % CI", fontsize=8)
             if j == len(kinds) - 1:
-                twin.set_ylabel("fall fraction (dashed)", fontsize=8)
+                twin.set_ylabel("falls + exits (dashed)", fontsize=8)
             if i == 0 and j == 0:
                 ax.legend(fontsize=7)
     fig.tight_layout()

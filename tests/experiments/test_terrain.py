@@ -66,7 +66,9 @@ def _point(robot, name, kind, level, speed, ci, falls=(0.0, 0.0, 0.0)):
         "level": level,
         "unit": "m",
         "seeds": [1, 2],
+        "progress": {"mean": speed, "ci": list(ci)},
         "speed": {"mean": speed, "ci": list(ci)},
+        "failures": {"fraction": falls[0], "ci": list(falls[1:]), "count": 0},
         "falls": {"fraction": falls[0], "ci": list(falls[1:]), "count": 0},
         "stuck_time": 0.0,
         "cost_of_transport": 1.0,
@@ -95,15 +97,15 @@ def test_findings_claim_only_what_non_overlapping_intervals_show() -> None:
     assert R.verdict((0.05, 0.07), (0.035, 0.045)) == "help"
     assert R.verdict((0.01, 0.03), (0.035, 0.045)) == "hurt"
     assert R.verdict((0.5, 1.0), (0.0, 0.0), higher_is_better=False) == "hurt"
-    speed, falls = R.findings(_results())
-    assert speed == (
-        "WD06, random blocks, speed: reflexes help (faster) at 2 cm: 6.00 [5.00, 7.00] vs "
-        "4.00 [3.50, 4.50] cm/s; hurt (slower) at 3 cm: 2.00 [1.00, 3.00] vs 4.00 [3.50, 4.50] "
-        "cm/s; no difference at 1 cm."
+    progress, failures = R.findings(_results())
+    assert progress == (
+        "WD06, random blocks, progress: reflexes help (more progress) at 2 cm: 6.00 [5.00, 7.00] "
+        "vs 4.00 [3.50, 4.50] cm/s; hurt (less progress) at 3 cm: 2.00 [1.00, 3.00] vs "
+        "4.00 [3.50, 4.50] cm/s; no difference at 1 cm."
     )
-    assert falls == (
-        "WD06, random blocks, falls: reflexes hurt (more falls) at 3 cm: 0.75 [0.50, 1.00] vs "
-        "0.00 [0.00, 0.00]; no difference at 1 cm, 2 cm."
+    assert failures == (
+        "WD06, random blocks, failures: reflexes hurt (more falls and exits) at 3 cm: "
+        "0.75 [0.50, 1.00] vs 0.00 [0.00, 0.00]; no difference at 1 cm, 2 cm."
     )
 
 
@@ -136,7 +138,7 @@ def test_a_tiny_sweep_round_trips_through_json_and_renders(tmp_path: Path) -> No
     assert text.startswith("# Rough terrain") and "`python -m amos_gym.experiments.terrain" in text
     for p in back["points"]:
         assert R.point_row(p) in text
-    assert "75%" in text and "85%" in text and "WD08, random blocks, speed: reflexes" in text
+    assert "75%" in text and "85%" in text and "WD08, random blocks, progress: reflexes" in text
     R.speed_falls_figure(back, tmp_path / "f.png")
     assert (tmp_path / "f.png").stat().st_size > 0
 

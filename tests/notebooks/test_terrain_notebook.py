@@ -8,5 +8,5 @@ def test_terrain_notebook_runs_the_quick_sweep(run_notebook) -> None:
     assert "profile quick:" in text and "split eval" in text
     assert "| 0 cm | paper |" in text and "| 2 cm | reflexes |" in text
     assert "WD06, paper: " in text and "leg lengths" in text
-    assert "WD08, random blocks, speed: reflexes" in text
+    assert "WD08, random blocks, progress: reflexes" in text
     assert "figure: 4 panels (robot x kind)" in text
