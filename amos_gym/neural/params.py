@@ -189,12 +189,10 @@ def _reflex_table() -> list[Parameter]:
            "the front legs ([W] motormapping.cpp:139-156, NLC:469-475: delta = k A degrees, "
            "the CTr range shifted down), into the env's ctr_reach below the walking range. The "
            "reference's 1 gives an unloaded middle foot about 9 degrees by the end of the "
-           "gait's 15-step stance (A about 8), 3 about 25. Sweep 0 / 1 / 2 / 3 / 4 (with "
-           "search_fti; final delay and reach) on the train terrains, mean over blocks 1-3 cm, "
-           "steps 2 cm, obstacle 0.25: WD06 1.23 / 1.22 / 1.25 / 1.23 / 1.25 m, WD08 1.01 / "
-           "0.98 / 0.99 / 0.97 / 0.97 (docs/reflexes.md): within the seed spread on WD06, a "
-           "2-4 % loss on WD08 for any gain > 0; 3 is the smallest of these with which the foot "
-           "touches the floor of the 4 cm hole within the stance (scene test; 2: contact 0.02)"),
+           "gait's 15-step stance (A about 8), 3 about 25. On the train terrains the gains 0 to 4 "
+           "are within the seed spread on WD06 and cost WD08 a few percent "
+           "(docs/reflexes_sweeps.md re-measures 0, 1 and 3); 3 is the smallest gain with which "
+           "the foot loads the floor of the 4 cm hole within the stance (the scene test)"),
         _p("reflex.search_fti", 3.0, 0.0, 8.0, "chosen",
            "searching reflex, motor stage: the FTi target is extended by search_fti A degrees "
            "(0.5 on the front legs; the reference's k_FTi = 1, [W] motormapping.cpp:139-156): "
@@ -212,17 +210,16 @@ def _reflex_table() -> list[Parameter]:
            "steps in a row of foot contact during the swing that trigger the elevation reflex. "
            "The reference triggers at once (one 10 Hz step); the paper gait's swinging feet "
            "scuff flat ground for 1 to 3 steps in a row and block edges for more, so 6 (0.24 "
-           "s): the sweep of 2..8 on the train terrains (with elev_leak 0) was best at 6 "
-           "(blocks 2 cm 1.03 m vs 0.88 at 4, obstacle 0.25 0.85 vs 0.67; docs/reflexes.md)"),
+           "s): best of 2..8 in the development sweep on the train terrains (with elev_leak 0); "
+           "docs/reflexes_sweeps.md re-measures 4, 6 and 8"),
         _p("reflex.elev_in", 1.0, 0.0, 2.0, "lineage",
            "elevation trace y = x + 0.5 y: trigger x weight ([W] NPL:173-187)"),
         _p("reflex.elev_leak", 0.0, 0.0, 0.95, "chosen",
            "elevation trace leak: no hold after the trigger ends. The reference's 0.5 per 10 "
            f"Hz step ([W] NPL:173-187) ** (10/25) = {elev_leak:.3f} held the leg up about 11 "
            "steps (0.43 s), "
-           "into the next stance (a 15-step stance at 25 Hz), so it stalled the robot: "
-           "the sweep (0.758 / 0.3 / 0) on the train terrains gave blocks 2 cm 0.17 / 0.70 / "
-           "0.88 m (off 0.67), obstacle 0.25 0.12 / 0.58 / 0.67 (off 0.46; docs/reflexes.md)"),
+           "into the next stance (a 15-step stance at 25 Hz), so it stalled the robot on the "
+           "train terrains (docs/reflexes_sweeps.md re-measures 0.758, 0.3 and 0)"),
         _p("reflex.elev_gain", 200.0, 20.0, 400.0, "chosen",
            "steepness of the elevation output sigmoid(gain y + bias) (a step in the reference)"),
         _p("reflex.elev_bias", -10.0, -40.0, 0.0, "derived",
@@ -238,8 +235,7 @@ def _reflex_table() -> list[Parameter]:
         _p("reflex.elev_tc", 0.0, -2.0, 0.0, "chosen",
            "elevation reflex, motor stage: TC activation + elev_tc ER (back). The reference's "
            "TC -= 0.8 ([W] NLC:495-500, with its condition TC angle > 0.4) lost progress on the "
-           "train terrains (elev_steps 6, leak 0: blocks 2 cm 1.03 vs 1.18 m at 0, steps 2 cm "
-           "0.80 vs 0.91, obstacle 0.25 0.85 vs 1.01; docs/reflexes.md), so 0: lift only"),
+           "train terrains (docs/reflexes_sweeps.md re-measures it), so 0: lift only"),
     ]  # fmt: skip
 
 
