@@ -210,8 +210,9 @@ def _reflex_table() -> list[Parameter]:
            "steps in a row of foot contact during the swing that trigger the elevation reflex. "
            "The reference triggers at once (one 10 Hz step); the paper gait's swinging feet "
            "scuff flat ground for 1 to 3 steps in a row and block edges for more, so 6 (0.24 "
-           "s): best of 2..8 in the development sweep on the train terrains (with elev_leak 0); "
-           "docs/reflexes_sweeps.md re-measures 4, 6 and 8"),
+           "s): best of 2..8 in the development sweep on the train terrains (with elev_leak 0 "
+           "and the former SENSE_DELAY 3); at the final delay 4 and 6 are within the seed "
+           "spread and 8 loses at the 0.25 obstacle (docs/reflexes_sweeps.md)"),
         _p("reflex.elev_in", 1.0, 0.0, 2.0, "lineage",
            "elevation trace y = x + 0.5 y: trigger x weight ([W] NPL:173-187)"),
         _p("reflex.elev_leak", 0.0, 0.0, 0.95, "chosen",
