@@ -121,11 +121,7 @@ class ObstaclesScenario(Scenario):
         state.collisions[idx] += hit
         state.events[idx] += hit & ~state.in_collision[idx]
         state.in_collision[idx] = hit
-        active = np.zeros(rows.n, dtype=bool)
-        active[idx] = True
-        xy = np.zeros((rows.n, 2))
-        xy[idx] = np.stack([info["x_position"], info["y_position"]], axis=1)
-        newly = state.stuck.update(xy, active)[idx]
+        newly = state.stuck.update_rows(idx, info["x_position"], info["y_position"])
         state.newly_stuck[idx] = newly
         return {"in_collision": hit, "stuck": newly > 0}
 

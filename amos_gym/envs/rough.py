@@ -214,11 +214,9 @@ class RoughScenario(Scenario):
         upside = info["ud"] > UPSIDE_DOWN
         state.falls[idx] += upside & ~state.upside[idx]
         state.upside[idx] = upside
-        active = np.zeros(rows.n, dtype=bool)
-        active[idx] = True
-        xy = np.zeros((rows.n, 2))
-        xy[idx] = np.stack([info["x_position"], info["y_position"]], axis=1)
-        state.newly_stuck[idx] = state.stuck.update(xy, active)[idx]
+        state.newly_stuck[idx] = state.stuck.update_rows(
+            idx, info["x_position"], info["y_position"]
+        )
         return {}
 
     def terminated(self, state: RoughState, rows: Rows, idx: np.ndarray, info: Info) -> np.ndarray:

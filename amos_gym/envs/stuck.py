@@ -139,6 +139,15 @@ class StuckTracker:
         self._marked[idx] = 0
         self._count[idx] = 0
 
+    def update_rows(self, idx: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """:meth:`update` for the rows ``idx`` at the positions ``x``, ``y`` (len(idx),): the
+        seconds newly marked stuck of those rows, (len(idx),)."""
+        active = np.zeros(self.rows, dtype=bool)
+        active[idx] = True
+        xy = np.zeros((self.rows, 2))
+        xy[idx] = np.stack([x, y], axis=1)
+        return self.update(xy, active)[idx]
+
     def update(self, xy: np.ndarray, active: np.ndarray | None = None) -> np.ndarray:
         """Append the positions ``xy`` (R, 2) of the ``active`` rows (bool (R,) or indices; None:
         all) and return the seconds newly marked stuck per row, (R,): up to ``window`` s when a
