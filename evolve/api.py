@@ -38,8 +38,8 @@ __all__ = ["EvolveResult", "evolve"]
 @dataclass(frozen=True)
 class EvolveResult:
     """A finished run: its folder, its ``best.json`` (loaded and its path), the rows of
-    ``progress.csv`` (numbers, not text), the evaluation and env-step counts and the wall time
-    (s, all sessions of the run together)."""
+    ``progress.csv`` (numbers, not text), the evaluation and env-step counts, the wall time and
+    the CPU time of this process in the generations (s, all sessions of the run together)."""
 
     out: Path
     best: Best
@@ -48,6 +48,7 @@ class EvolveResult:
     evaluations: int
     env_steps: int
     wall_time: float
+    cpu_time: float = 0.0
 
 
 def evolve(
@@ -86,4 +87,5 @@ def evolve(
         evaluations=int(run.evaluations),
         env_steps=int(run.env_steps),
         wall_time=float(run.wall),
+        cpu_time=float(run.cpu),
     )

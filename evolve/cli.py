@@ -31,11 +31,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     return run(parser().parse_args(argv))
 
 
-def _interrupted(out: Path, saved: int, total: int) -> str:
+def _interrupted(out: Path, saved: int, total: int | None) -> str:
     if saved == 0:
         return (f"amos evolve: interrupted before the first generation was saved; nothing to "
                 f"resume in {out} (start it again with --out {out})")  # fmt: skip
-    return (f"amos evolve: interrupted; generation {saved} of {total} is saved in {out}; "
+    of = f" of {total}" if total is not None else ""
+    return (f"amos evolve: interrupted; generation {saved}{of} is saved in {out}; "
             f"resume with: amos evolve --resume {out}")  # fmt: skip
 
 

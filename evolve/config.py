@@ -6,15 +6,20 @@ Field required``), and an unknown key names the valid ones. ``--set KEY=VALUE`` 
 through the same validation (the value is read as YAML, so ``--set strategy.popsize=16`` is an
 int). :func:`schema` is the JSON schema (``amos evolve --schema``).
 
-Sections: ``name``, ``seed``, ``generations``; ``task`` (required: the
+Sections: ``name``, ``seed``, ``generations``, ``budget`` (env steps: the run ends after the
+first generation whose cumulative env steps reach it; ``generations`` is then only a cap),
+``snapshots`` (env steps: the best so far after the first generation that reaches each is
+kept as ``snapshots/<steps>.json``); ``task`` (required: the
 ``amos_gym.rollout.Task``; ``env_id`` required, one id or a list, ``seconds``, ``controller``,
 ``objective``, ``env_kwargs``: checked against the env's constructor arguments); ``search``
 (``params``: groups or name patterns, ``start``: ``paper`` or a params-v1 / best.json file;
-for ENS3 the ``frozen`` and ``empty`` modules); ``strategy`` (``name``: one of
-:data:`evolve.strategies.STRATEGIES`, cmaes by default, and that strategy's ``Settings``:
-:class:`CMAESSettings`, :class:`RandomSettings`, :class:`ENS3Settings`); ``evaluation``
-(``seeds``, ``heldout_seeds``, ``threads`` per worker, ``chunk_size``); ``backend`` (``name``:
-serial, process or ray, ``workers``, ``address``, ``retries``).
+for ENS3 the ``frozen`` and ``empty`` modules and ``empty_outputs``, what the emptied
+modules' outputs hold: ``zero`` or ``rest``, the paper network's own resting outputs);
+``strategy`` (``name``: one of :data:`evolve.strategies.STRATEGIES`, cmaes by default, and
+that strategy's ``Settings``: :class:`CMAESSettings`, :class:`RandomSettings`,
+:class:`ENS3Settings`); ``evaluation`` (``seeds``, ``heldout_seeds``, ``threads`` per
+worker, ``chunk_size``); ``backend`` (``name``: serial, process or ray, ``workers``,
+``address``, ``retries``).
 """
 
 from __future__ import annotations
@@ -141,6 +146,12 @@ class SearchSection(StrictModel):
         description="ENS3: modules or neurons never changed",
     )
     empty: NamesOrNone = Field([], description="ENS3: modules that start empty")
+    empty_outputs: Literal["zero", "rest"] = Field(
+        "zero",
+        description="ENS3: the emptied modules' outputs hold 0 (zero) or the paper network's "
+        "resting outputs (rest: the robot walks as the paper's controller does with nothing "
+        "sensed)",
+    )
 
     @field_validator("start")
     @classmethod
@@ -180,7 +191,15 @@ class EvolveConfig(StrictModel):
 
     name: str = Field("run", min_length=1, description="the run's name (runs/<name>)")
     seed: int = Field(0, strict=True, ge=0)
-    generations: int = Field(10, strict=True, ge=1)
+    generations: int | None = Field(
+        None, strict=True, ge=1, description="generations (default 10, or unlimited with budget)"
+    )
+    budget: int | None = Field(
+        None, strict=True, ge=1, description="env steps: end after the generation reaching them"
+    )
+    snapshots: list[Annotated[int, Field(strict=True, ge=1)]] = Field(
+        [], description="env steps at which the best so far is kept (snapshots/<steps>.json)"
+    )
     task: TaskSection
     search: SearchSection = Field(default_factory=SearchSection)
     strategy: StrategySection = Field(default_factory=CMAESSettings)
@@ -193,6 +212,18 @@ class EvolveConfig(StrictModel):
         s = data.get("strategy") if isinstance(data, Mapping) else None
         if isinstance(s, Mapping) and "name" not in s:
             data = {**data, "strategy": {"name": "cmaes", **s}}
+        return data
+
+    @model_validator(mode="before")
+    @classmethod
+    def _length(cls, data: Any) -> Any:
+        if not isinstance(data, Mapping):
+            return data
+        if data.get("generations") is None and data.get("budget") is None:
+            data = {**data, "generations": 10}
+        snaps = data.get("snapshots")
+        if isinstance(snaps, list) and all(isinstance(v, int) for v in snaps):
+            data = {**data, "snapshots": sorted(set(snaps))}
         return data
 
     @model_validator(mode="after")

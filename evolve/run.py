@@ -11,6 +11,9 @@ A run folder holds:
 - ``progress.csv``: generation, evaluations, env_steps, best, mean, heldout_best, spread (CMA-ES
   sigma, or the best network's size for ENS3), wall_time;
 - ``tb/``: TensorBoard events (when ``tensorboard`` is installed);
+- ``snapshots/<steps>.json`` (with ``snapshots``): ``best.json`` as it stood after the first
+  generation whose cumulative env steps reached ``<steps>``, and ``snapshots/index.json``
+  (budget, env steps, wall time and generation of each);
 - ``best.json``: the best candidate so far with its held-out fitness, in the versioned format
   of :mod:`amos_gym.neural.best`: the one the strategy ranks first (CMA-ES, random search: the
   highest training fitness; ENS3: the highest fitness minus the size cost, its meta records
@@ -118,6 +121,7 @@ class Run:
         self.evaluations = 0
         self.env_steps = 0
         self.wall = 0.0
+        self.cpu = 0.0  # this process's CPU seconds in the generations (all sessions)
         self.best: dict[str, Any] | None = None  # candidate, fitness, heldout, generation
         self.saved = 0  # generations in the checkpoint on disk
 
@@ -157,6 +161,7 @@ class Run:
         run.strategy = type(run.strategy).from_state(state["strategy"], run.problem)
         for k in ("rows", "evaluations", "env_steps", "wall", "best"):
             setattr(run, k, state[k])
+        run.cpu = float(state.get("cpu", 0.0))  # absent from older checkpoints
         run.saved = len(run.rows)
         return run
 
@@ -169,6 +174,7 @@ class Run:
             "evaluations": self.evaluations,
             "env_steps": self.env_steps,
             "wall": self.wall,
+            "cpu": self.cpu,
             "best": self.best,
             "events": list(self.backend.events),
         }
@@ -183,7 +189,38 @@ class Run:
             w.writerow({k: repr(v) if isinstance(v, float) else v for k, v in row.items()})
         atomic_write(self.out / "progress.csv", buf.getvalue())
 
-    def write_best(self) -> None:
+    def finished(self) -> bool:
+        """Every generation run, or the env-step budget reached."""
+        g, budget = self.cfg.generations, self.cfg.budget
+        return (g is not None and len(self.rows) >= g) or (
+            budget is not None and self.env_steps >= budget
+        )
+
+    def write_snapshots(self) -> None:
+        """The best so far as ``snapshots/<s>.json`` for every snapshot ``s`` the run's env steps
+        reached, unless already kept (written before the checkpoint: a repeated generation
+        writes the same file)."""
+        due = [s for s in self.cfg.snapshots if self.env_steps >= s]
+        folder = self.out / "snapshots"
+        new = [s for s in due if not (folder / f"{s}.json").is_file()]
+        if not new:
+            return
+        index_file = folder / "index.json"
+        index = json.loads(index_file.read_text()) if index_file.is_file() else []
+        for s in new:
+            self.write_best(folder / f"{s}.json")
+            index.append(
+                {
+                    "budget": s,
+                    "env_steps": self.env_steps,
+                    "wall_time": round(self.wall, 3),
+                    "cpu_time": round(self.cpu, 3),
+                    "generation": len(self.rows),
+                }
+            )
+        atomic_write(index_file, json.dumps(index, indent=1) + "\n")
+
+    def write_best(self, path: Path | None = None) -> None:
         b = self.best
         cand, fit = b["candidate"], b["fitness"]
         params, net = self.strategy.export(cand)
@@ -200,14 +237,14 @@ class Run:
             "run": self.cfg.name,
         }
         text = Best(self.robot, params, net, meta).to_json()
-        atomic_write(self.out / "best.json", text + "\n")
+        atomic_write(path or self.out / "best.json", text + "\n")
 
     # ------------------------------------------------------------------ loop
     def step(self) -> dict[str, Any]:
         """One generation: ask, evaluate, tell; the candidate the strategy's selection ranks
         first is measured on the held-out seeds and, when it ranks above the best so far (the
         strategy's ``rank_key``), becomes the best. Returns the progress row."""
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         s, ev = self.strategy, self.cfg.evaluation
         cands = s.ask()
         res = self.fitness([s.phenotype(x) for x in cands], ev.seeds)
@@ -225,6 +262,7 @@ class Run:
                 "generation": s.generation,
             }
         self.wall += time.perf_counter() - t0
+        self.cpu += time.process_time() - c0
         row = {
             "generation": s.generation,
             "evaluations": self.evaluations,
@@ -243,13 +281,14 @@ class Run:
         leaves the folder at its last checkpoint (``--resume`` continues it)."""
         from tqdm import tqdm
 
-        total = int(self.cfg.generations)
+        total = self.cfg.generations
         writer = self._tensorboard()
         bar = tqdm(total=total, initial=len(self.rows), desc=self.cfg.name, unit="gen",
                    disable=None if progress else True)  # fmt: skip
         try:
-            while len(self.rows) < total:
+            while not self.finished():
                 row = self.step()
+                self.write_snapshots()
                 self.checkpoint()  # first: a kill after this point loses nothing
                 self.write_progress()
                 self.write_best()

@@ -6,7 +6,9 @@ as SB3 ``VecEnv`` through :mod:`amos_gym.envs.sb3`. A training folder holds ``ch
 (``model.zip``, the SAC replay buffer, the ``VecNormalize`` statistics and ``state.json`` with
 the steps and wall time done, each written to a temporary file and renamed into place),
 ``monitor/seg<k>/`` (the ``VecMonitor`` file, in SB3's ``Monitor`` format, one segment per
-start or resume) and, once finished, ``model.zip``, ``vecnormalize.pkl`` and
+start or resume), ``snapshots/<steps>/`` (``model.zip``, ``vecnormalize.pkl`` and
+``state.json`` with the env steps and wall time: the model after the first update that
+reached each snapshot's env steps) and, once finished, ``model.zip``, ``vecnormalize.pkl`` and
 ``done.json``. A resumed run loads the last checkpoint and trains the remaining steps; the
 environments restart their episodes, so a resumed run is not bit-identical to an uninterrupted
 one (SB3 does not save the envs' state).
@@ -63,9 +65,14 @@ def train(
     seed: int,
     budget: int,
     checkpoint_every: int = 20_000,
+    env_seed: int | None = None,
+    snapshots: list[int] | tuple[int, ...] = (),
 ) -> dict[str, Any]:
     """Train ``hp``'s algorithm for ``budget`` env steps (or finish a stopped run) in ``out``;
-    returns ``done.json``'s content (env steps used, wall time)."""
+    returns ``done.json``'s content (env steps used, wall time, the snapshots kept). ``seed``
+    seeds the learner; the envs' rows are seeded ``env_seed + 10_000 * segment + i`` (default
+    ``env_seed = seed``), so a resumed segment plays new episodes. ``snapshots``: env steps at
+    which the model is kept in ``snapshots/<steps>/``."""
     import torch
     from stable_baselines3.common.vec_env import VecNormalize
 
@@ -78,7 +85,8 @@ def train(
     ck.mkdir(parents=True, exist_ok=True)
     state = json.loads((ck / "state.json").read_text()) if (ck / "state.json").is_file() else {}
     segment = int(state.get("segments", 0))
-    venv = make_venv(hp, env_kwargs, episode_steps, seed + 1000 * segment,
+    base = seed if env_seed is None else int(env_seed)
+    venv = make_venv(hp, env_kwargs, episode_steps, base + 10_000 * segment,
                      out / "monitor" / f"seg{segment}")  # fmt: skip
     cls = hp.algo_class()
     resumed = (ck / "model.zip").is_file()
@@ -97,25 +105,58 @@ def train(
     else:
         model = cls(hp.policy, venv, seed=seed, device="cpu", verbose=0, **hp.kwargs)
     wall = float(state.get("wall_time", 0.0))
+    cpu = float(state.get("cpu_time", 0.0))
     chunk = max(int(checkpoint_every), 1)
+    kept = sorted(int(s) for s in snapshots if s < budget)
     while model.num_timesteps < budget:
-        t0 = time.perf_counter()
-        model.learn(min(chunk, budget - model.num_timesteps), reset_num_timesteps=False,
-                    progress_bar=False)  # fmt: skip
+        due = [s for s in kept if s > model.num_timesteps]
+        stop = min([model.num_timesteps + chunk, budget, *due[:1]])
+        t0, c0 = time.perf_counter(), time.process_time()
+        model.learn(stop - model.num_timesteps, reset_num_timesteps=False, progress_bar=False)
         wall += time.perf_counter() - t0
-        _checkpoint(model, venv, ck, wall, segment + 1)
+        cpu += time.process_time() - c0
+        for s in kept:
+            if (
+                model.num_timesteps >= s
+                and not (out / "snapshots" / str(s) / "state.json").is_file()
+            ):
+                _snapshot(model, venv, out / "snapshots" / str(s), s, wall, cpu)
+        _checkpoint(model, venv, ck, wall, cpu, segment + 1)
     venv.close()
     for name in ("model.zip", "vecnormalize.pkl"):
         if (ck / name).is_file():
             os.replace(ck / name, out / name)
+    snaps = [json.loads((out / "snapshots" / str(s) / "state.json").read_text()) for s in kept
+             if (out / "snapshots" / str(s) / "state.json").is_file()]  # fmt: skip
     result = {"env_steps": int(model.num_timesteps), "wall_time": round(wall, 3),
-              "segments": segment + 1, "seed": seed}  # fmt: skip
+              "cpu_time": round(cpu, 3),
+              "segments": segment + 1, "seed": seed, "env_seed": base,
+              "snapshots": snaps}  # fmt: skip
     write_json(done, result)
     (ck / "replay_buffer.pkl").unlink(missing_ok=True)  # large; the run is over
     return result
 
 
-def _checkpoint(model: Any, venv: Any, ck: Path, wall: float, segments: int) -> None:
+def _snapshot(model: Any, venv: Any, d: Path, budget: int, wall: float, cpu: float) -> None:
+    """The model and its input statistics as they are now, in ``d`` (``state.json`` last, as
+    the mark of a complete snapshot), loadable as a finished run (:func:`load_agent`)."""
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    d.mkdir(parents=True, exist_ok=True)
+    model.save(d / "model.tmp.zip")
+    replace(d / "model.tmp.zip", d / "model.zip")
+    if isinstance(venv, VecNormalize):
+        venv.save(d / "vecnormalize.tmp.pkl")
+        replace(d / "vecnormalize.tmp.pkl", d / "vecnormalize.pkl")
+    state = {"budget": int(budget), "env_steps": int(model.num_timesteps),
+             "wall_time": round(wall, 3), "cpu_time": round(cpu, 3)}  # fmt: skip
+    write_json(d / "done.json", state)
+    write_json(d / "state.json", state)
+
+
+def _checkpoint(
+    model: Any, venv: Any, ck: Path, wall: float, cpu: float, segments: int
+) -> None:
     """The model, buffer and statistics, each written then renamed; state.json last."""
     from stable_baselines3.common.vec_env import VecNormalize
 
@@ -128,7 +169,8 @@ def _checkpoint(model: Any, venv: Any, ck: Path, wall: float, segments: int) -> 
         venv.save(ck / "vecnormalize.tmp.pkl")
         replace(ck / "vecnormalize.tmp.pkl", ck / "vecnormalize.pkl")
     write_json(ck / "state.json", {"env_steps": int(model.num_timesteps),
-                                    "wall_time": round(wall, 3), "segments": segments})  # fmt: skip
+                                    "wall_time": round(wall, 3), "cpu_time": round(cpu, 3),
+                                    "segments": segments})  # fmt: skip
 
 
 def learning_curve(out: str | Path) -> tuple[np.ndarray, np.ndarray]:

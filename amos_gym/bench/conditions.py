@@ -6,6 +6,10 @@ one argument replaced; ``nominal`` is the task's own ``env_kwargs``. Conditions 
 same arguments as ``nominal`` (``sensor_noise=0.05`` on a task trained at 0.05) are evaluated
 once and reported under both names.
 
+``randomized`` (with the config's ``randomized`` ranges) is the task's ``env_kwargs`` with
+those ``randomize`` ranges: each held-out episode draws its friction, masses and servo
+strength from them (:mod:`amos_gym.envs.randomize`), values no learner trained on.
+
 The physics variants (``floor_friction``, ``trunk_mass_scale``) are evaluated as a degenerate
 ``randomize`` range (:mod:`amos_gym.envs.randomize`: ``{"friction": (0.6, 0.6)}``), written into
 the rows' model values, so every condition runs on the task's one nominal compiled model (the
@@ -27,22 +31,32 @@ ARGUMENTS: dict[str, float | None] = {
     "trunk_mass_scale": 1.0,
 }
 NOMINAL = "nominal"
+RANDOMIZED_CONDITION = "randomized"
 #: The condition arguments evaluated as a ``randomize`` quantity.
 RANDOMIZED = {"floor_friction": "friction", "trunk_mass_scale": "trunk_mass"}
 
 
 def conditions(
-    nominal: Mapping[str, Any], grid: Mapping[str, Sequence[float]]
+    nominal: Mapping[str, Any],
+    grid: Mapping[str, Sequence[float]],
+    randomized: str | Mapping[str, Sequence[float]] | None = None,
 ) -> dict[str, dict[str, Any]]:
     """``{name: env_kwargs}``: ``nominal`` first, then one entry per value of ``grid``
-    (argument -> values)."""
+    (argument -> values), then ``randomized`` (with ``randomized`` ranges: a ``randomize``
+    spec added to the task's own)."""
     out = {NOMINAL: dict(nominal)}
+    if randomized is not None:
+        ranges = Randomization.parse(nominal.get("randomize")).as_dict()
+        extra = Randomization.parse(randomized).as_dict()
+        out[RANDOMIZED_CONDITION] = {**nominal, "randomize": {**ranges, **extra}}
     for arg, values in grid.items():
         if arg not in ARGUMENTS:
             valid = ", ".join(ARGUMENTS)
             raise ValueError(f"conditions: unknown argument {arg!r} (valid: {valid})")
         for v in values:
             out[f"{arg}={v:g}"] = _condition(nominal, arg, v)
+    if RANDOMIZED_CONDITION in out:  # last in the tables
+        out[RANDOMIZED_CONDITION] = out.pop(RANDOMIZED_CONDITION)
     return out
 
 

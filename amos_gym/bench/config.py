@@ -4,23 +4,32 @@ before anything runs.
 Top-level keys (:class:`BenchConfig`, defaults there): ``name``; ``profile`` (the profile
 applied unless ``--profile`` names another); ``base`` (a config file, relative to this one,
 whose settings this file overrides); ``workers`` (training and evaluation jobs run in parallel);
-``budget`` (env steps of every training run, evolution and RL alike); ``checkpoint_every``
-(env steps between RL checkpoints); ``train_seeds``; ``evaluation`` (:class:`Evaluation`:
-``episodes``, ``seed``: the first held-out seed, ``arena_seed``: the first held-out arena of the
-obstacle tasks); ``conditions`` (robustness grid: argument -> values, :mod:`.conditions`);
-``tasks`` (name -> :class:`TaskSpec`); ``contenders`` (name -> :class:`Contender`);
+``budget`` (env steps of a training run, evolution and RL alike, unless its contender's
+``budget`` says otherwise); ``snapshots`` (env steps at which every training run keeps its
+controller; each one below the run's budget is evaluated on the held-out episodes too);
+``checkpoint_every`` (env steps between RL checkpoints); ``train_seeds``; ``evaluation``
+(:class:`Evaluation`: ``episodes``, ``seed``: the first held-out seed, ``arena_seed``: the
+first held-out arena of the obstacle tasks, ``start``: walking episodes start at a heading and
+position drawn from their seed, ``phases``: the controllers' CPG starts at a phase drawn from
+it); ``conditions`` (robustness grid: argument -> values, :mod:`.conditions`); ``randomized``
+(the ``randomize`` ranges of the condition ``randomized``, or a preset name; None: no such
+condition); ``tasks`` (name -> :class:`TaskSpec`); ``contenders`` (name -> :class:`Contender`);
 ``profiles`` (name -> overrides of any of these; a profile's ``conditions`` replace the grid as
 a whole, as a file's do over its ``base``).
 
-A task: ``env_id``, ``seconds``, ``controller`` (the paper's: a Table 1 pattern or ``sensor``),
-``env_kwargs`` (checked against the env's constructor arguments), ``evolve`` (``params``: the
-parameter groups CMA-ES searches; ``frozen`` and ``empty``: the modules ENS3 leaves alone /
-grows from nothing; ``seeds``: training episodes per candidate), ``paper`` (the paper's
-figures: ``speed`` in m/s).
+A task: ``env_id``, ``seconds`` (training episodes), ``eval_seconds`` (held-out episodes;
+default ``seconds``), ``controller`` (the paper's: a Table 1 pattern or ``sensor``),
+``env_kwargs`` (checked against the env's constructor arguments), ``eval_kwargs`` (env
+arguments of the held-out episodes only, e.g. ``terrain_split: eval``), ``evolve``
+(``params``: the parameter groups CMA-ES searches; ``frozen`` and ``empty``: the modules ENS3
+leaves alone / grows from nothing, ``empty_outputs``: what the emptied modules' outputs hold;
+``seeds``: training episodes per candidate), ``paper`` (the paper's figures: ``speed`` in m/s).
 
-A contender: ``kind`` (one of :data:`.contenders.KINDS`: ``paper``, ``cmaes``, ``ens3``,
-``ppo``, ``sac``, ``residual``), ``tasks`` (names, default all), and by kind: ``preset``
-(paper: a variant of :mod:`amos_gym.experiments.presets`), ``popsize``/``sigma0`` (evolution:
+A contender: ``kind`` (one of :data:`.contenders.KINDS`: ``stand``, ``paper``, ``cmaes``,
+``ens3``, ``ppo``, ``sac``, ``residual``), ``tasks`` (names, default all), ``budget`` (env
+steps: one number, or task -> number; default the top-level ``budget``; resolved into
+``budgets``: task -> env steps), and by kind: ``preset`` and ``reflexes`` (paper: a variant of
+:mod:`amos_gym.experiments.presets`, the reflex preset), ``popsize``/``sigma0`` (evolution:
 candidates per generation, CMA-ES's initial step), ``hyperparams`` (RL: an RL Zoo file,
 relative to the config) and ``override`` (RL: settings that replace the file's).
 
@@ -37,7 +46,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, StrictFloat, StrictInt, field_validator
+from pydantic import Field, StrictFloat, StrictInt, field_validator, model_validator
 
 from amos_gym.bench.contenders import KINDS
 from amos_gym.config import (
@@ -69,6 +78,9 @@ class Evaluation(StrictModel):
     episodes: Count = 10
     seed: Seed = 10_000  # episode seeds seed, seed + 1, ...
     arena_seed: Seed = 20_000  # obstacle tasks: arenas arena_seed, arena_seed + 1, ...
+    start: bool = True  # walking tasks: heading and position drawn from the episode seed
+    position: Annotated[float, Field(strict=True, ge=0)] = 0.5  # m: start within +-position
+    phases: bool = True  # the controllers' CPG starts at a phase drawn from the episode seed
 
 
 class TaskEvolve(StrictModel):
@@ -77,6 +89,7 @@ class TaskEvolve(StrictModel):
     params: list[str] = Field(default_factory=lambda: ["cpg", "motor"])  # CMA-ES: parameter groups
     frozen: list[str] | None = None  # ENS3: modules left alone (None: evolve's default)
     empty: list[str] = Field(default_factory=list)  # ENS3: modules grown from nothing
+    empty_outputs: Literal["zero", "rest"] = "rest"  # ENS3: what the emptied outputs hold
     seeds: Count = 2  # training episodes per candidate
 
 
@@ -85,17 +98,26 @@ class TaskSpec(StrictModel):
 
     env_id: EnvId
     seconds: Positive = 10.0
+    eval_seconds: Positive | None = None  # None: seconds
     controller: ControllerName = "forward"
     env_kwargs: dict[str, Any] = Field(default_factory=dict)
+    eval_kwargs: dict[str, Any] = Field(default_factory=dict)
     evolve: TaskEvolve = Field(default_factory=TaskEvolve)
     paper: dict[str, Any] = Field(default_factory=dict)
 
-    @field_validator("env_kwargs")
+    @field_validator("env_kwargs", "eval_kwargs")
     @classmethod
     def _arguments(cls, v: dict[str, Any], info: Any) -> dict[str, Any]:
         if "env_id" not in info.data:  # the id's own error is reported
             return v
         return env_kwargs_for(info.data["env_id"], v)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _eval_seconds(cls, data: Any) -> Any:
+        if isinstance(data, Mapping) and data.get("eval_seconds") is None and "seconds" in data:
+            data = {**data, "eval_seconds": data["seconds"]}
+        return data
 
 
 class Contender(StrictModel):
@@ -103,7 +125,10 @@ class Contender(StrictModel):
 
     kind: str  # a name of amos_gym.bench.contenders.KINDS
     tasks: list[str] | None = None  # None: every task
+    budget: Count | dict[str, Count] | None = None  # None: the top-level budget
+    budgets: dict[str, Count] = Field(default_factory=dict)  # resolved: task -> env steps
     preset: str = "paper"
+    reflexes: str | bool = False  # paper: the reflex preset (amos_gym.neural.network)
     popsize: Annotated[int, Field(strict=True, ge=2)] = 8
     sigma0: Positive = 0.15
     hyperparams: str | None = None
@@ -132,11 +157,13 @@ class BenchConfig(StrictModel):
     name: str = "bench"
     profile: Literal["quick", "full"] = "full"
     workers: Count = 2
-    budget: Count = 100_000
+    budget: Count = 300_000
+    snapshots: list[Count] = Field(default_factory=lambda: [100_000, 300_000, 1_000_000])
     checkpoint_every: Count = 20_000
-    train_seeds: list[Seed] = Field(default_factory=lambda: [0, 1, 2], min_length=1)
+    train_seeds: list[Seed] = Field(default_factory=lambda: [0, 1, 2, 3, 4], min_length=1)
     evaluation: Evaluation = Field(default_factory=Evaluation)
     conditions: dict[str, list[StrictInt | StrictFloat]] = Field(default_factory=dict)
+    randomized: str | dict[str, tuple[float, float]] | None = None
     tasks: dict[str, TaskSpec] = Field(default_factory=dict)
     contenders: dict[str, Contender] = Field(default_factory=dict)
     profiles: dict[Literal["quick", "full"], dict[str, Any]] = Field(default_factory=dict)
@@ -149,6 +176,22 @@ class BenchConfig(StrictModel):
         for arg in v:
             if arg not in ARGUMENTS:
                 raise ValueError(f"unknown argument {arg!r} (valid: {', '.join(ARGUMENTS)})")
+        return v
+
+    @field_validator("train_seeds", "snapshots")
+    @classmethod
+    def _distinct(cls, v: list[int]) -> list[int]:
+        if len(set(v)) != len(v):
+            raise ValueError(f"values must be distinct, got {v}")
+        return sorted(v)
+
+    @field_validator("randomized")
+    @classmethod
+    def _ranges(cls, v: Any) -> Any:
+        from amos_gym.envs.randomize import Randomization
+
+        if v is not None:
+            Randomization.parse(v)  # a bad quantity or range fails here, named
         return v
 
     @field_validator("tasks")
@@ -184,8 +227,13 @@ def _check(cfg: BenchConfig, root: Path) -> None:
 
     from amos_gym.bench import zoo
     from amos_gym.bench.conditions import conditions
+    from amos_gym.bench.contenders import SEED_STRIDE
     from amos_gym.envs.arguments import check_env_kwargs
 
+    ev = cfg.evaluation
+    if ev.seed + ev.episodes > SEED_STRIDE:  # training env seeds start at SEED_STRIDE
+        raise ConfigError(f"evaluation.seed: held-out seeds must lie below {SEED_STRIDE:,} (the "
+                          f"training seeds' env seeds start there), got {ev.seed}")  # fmt: skip
     tasks = cfg.tasks
     for name, c in cfg.contenders.items():
         w = f"contenders.{name}"
@@ -194,6 +242,12 @@ def _check(cfg: BenchConfig, root: Path) -> None:
         for t in c.tasks:
             if t not in tasks:
                 raise ConfigError(f"{w}.tasks: unknown task {t!r} (tasks: {', '.join(tasks)})")
+        per = c.budget if isinstance(c.budget, dict) else {}
+        for t in per:
+            if t not in c.tasks:
+                raise ConfigError(f"{w}.budget: {t!r} is not one of its tasks ({c.tasks})")
+        one = c.budget if isinstance(c.budget, int) else cfg.budget
+        c.budgets = {t: int(per.get(t, one)) for t in c.tasks}
         kind = KINDS[c.kind]
         try:
             kind.check(c, w)
@@ -220,7 +274,7 @@ def _check(cfg: BenchConfig, root: Path) -> None:
     for name, t in tasks.items():
         try:
             check_env_kwargs(t.env_id, dict.fromkeys(cfg.conditions), rendering=False)
-            conditions(t.env_kwargs, cfg.conditions)
+            conditions({**t.env_kwargs, **t.eval_kwargs}, cfg.conditions, cfg.randomized)
         except (ValueError, TypeError) as e:
             raise ConfigError(f"conditions: {e} (task {name})") from None
 

@@ -3,11 +3,20 @@
 A contender's ``kind`` (:data:`KINDS`) says how its jobs train and how the trained controller
 is evaluated; everything else in the suite, the config checks and the report asks the kind:
 
-- :class:`Paper` (``paper``): the paper's hand-set controller (a preset), no training;
-- :class:`Evolution` (``cmaes``, ``ens3``): a run of :func:`evolve.api.evolve`, sized to the
-  budget, evaluated from its ``best.json``;
+- :class:`Stand` (``stand``): the start posture held (:class:`~amos_gym.control.stand.
+  StandPolicy`), no training: the score 0 of the normalised scores;
+- :class:`Paper` (``paper``): the paper's hand-set controller (a preset, optionally with the
+  AMOS II reflexes), no training; the contender named ``paper`` is the score 1;
+- :class:`Evolution` (``cmaes``, ``ens3``): a run of :func:`evolve.api.evolve` that ends with
+  the generation reaching its budget, evaluated from its ``best.json`` (and its snapshots
+  from ``snapshots/<steps>.json``);
 - :class:`Learner` (``ppo``, ``sac``, ``residual``): SB3 training (:mod:`.agents`) from an RL
-  Zoo hyperparameter file (:mod:`.zoo`), evaluated as a batched policy.
+  Zoo hyperparameter file (:mod:`.zoo`), evaluated as a batched policy (snapshots from
+  ``snapshots/<steps>/``).
+
+Training env seeds: a job of training seed ``k`` draws its training episodes from
+:func:`env_seeds` ``(k)``, a range of its own, disjoint from every other seed's and from the
+held-out seeds (which lie below :data:`SEED_STRIDE`).
 
 A new kind is one subclass here, added to :data:`KINDS`. The configs, jobs and records are plain
 mappings (the resolved ``config.yaml``), so a results folder reads back without this module.
@@ -23,8 +32,19 @@ from typing import Any, ClassVar
 #: What the evolution contenders maximise: the task's return, as RL does.
 OBJECTIVE = "episode_return"
 
-#: ``f(task, seeds, options) -> Evaluation`` of a trained contender
-Evaluator = Callable[[Any, list, Any], Any]
+#: ``f(task, seeds, options, phases, snapshot) -> Evaluation`` of a trained contender
+#: (``snapshot``: None for the final controller, else the env steps of a kept snapshot)
+Evaluator = Callable[..., Any]
+
+#: Each training seed's env seeds lie in ``[SEED_STRIDE * (k + 1), SEED_STRIDE * (k + 2))``.
+SEED_STRIDE = 1_000_000
+
+
+def env_seeds(seed: int) -> range:
+    """The env seeds of the training runs of training seed ``seed`` (disjoint per seed, and
+    from the held-out episode seeds, which the config keeps below ``SEED_STRIDE``)."""
+    base = SEED_STRIDE * (int(seed) + 1)
+    return range(base, base + SEED_STRIDE)
 
 
 @dataclass(frozen=True)
@@ -34,12 +54,12 @@ class Kind:
     name: str
     #: job order: costlier kinds first (lower first), so that parallel workers finish together
     cost: int = 0
-    #: ``paper``, ``evolution`` or ``rl``: how the report draws its learning curve
+    #: ``baseline``, ``paper``, ``evolution`` or ``rl``: how the report draws its learning curve
     family: ClassVar[str] = ""
 
     @property
     def trains(self) -> bool:
-        return self.family != "paper"
+        return self.family in ("evolution", "rl")
 
     def controller(self, task: Mapping[str, Any]) -> str:
         """The controller the contender runs on ``task`` (a Table 1 pattern or ``sensor``)."""
@@ -49,15 +69,46 @@ class Kind:
         """Checks of a contender section (:class:`.config.Contender`) beyond its fields."""
 
     def train(self, cfg: Mapping[str, Any], job: Any, out: Path, steps: int) -> dict[str, Any]:
-        """Train (or finish training) ``job`` in its folder; ``{env_steps, wall_time}``."""
-        return {"env_steps": 0, "wall_time": 0.0}
+        """Train (or finish training) ``job`` in its folder; ``{env_steps, wall_time, budget,
+        snapshots: [{budget, env_steps, wall_time}]}``."""
+        return {"env_steps": 0, "wall_time": 0.0, "budget": 0, "snapshots": []}
 
     def evaluator(self, cfg: Mapping[str, Any], job: Any, out: Path) -> Evaluator:
         raise NotImplementedError
 
 
+def budget(cfg: Mapping[str, Any], job: Any) -> int:
+    """The env-step budget of ``job``."""
+    return int(cfg["contenders"][job.contender]["budgets"][job.task])
+
+
+def snapshots(cfg: Mapping[str, Any], job: Any) -> list[int]:
+    """The config's snapshots below ``job``'s budget (the budget itself is the final one)."""
+    b = budget(cfg, job)
+    return [int(s) for s in cfg["snapshots"] if s < b]
+
+
+@dataclass(frozen=True)
+class Stand(Kind):
+    """The start posture held: what the normalised scores call 0."""
+
+    family: ClassVar[str] = "baseline"
+
+    def evaluator(self, cfg: Mapping[str, Any], job: Any, out: Path) -> Evaluator:
+        from amos_gym.control.stand import StandPolicy
+        from amos_gym.rollout import evaluate_policy
+
+        def f(task, seeds, opts, phases=None, snapshot=None):
+            return evaluate_policy(task, StandPolicy.for_rows, seeds, threads=1, options=opts)
+
+        return f
+
+
 @dataclass(frozen=True)
 class Paper(Kind):
+    """The paper's controller: a preset of :mod:`amos_gym.experiments.presets`, with the
+    contender's ``reflexes`` (the AMOS II leg reflexes; the paper's own has none)."""
+
     family: ClassVar[str] = "paper"
 
     def evaluator(self, cfg: Mapping[str, Any], job: Any, out: Path) -> Evaluator:
@@ -65,7 +116,11 @@ class Paper(Kind):
         from amos_gym.rollout import evaluate
 
         params = variant(cfg["contenders"][job.contender]["preset"])
-        return lambda task, seeds, opts: evaluate(task, [params], seeds, threads=1, options=opts)
+
+        def f(task, seeds, opts, phases=None, snapshot=None):
+            return evaluate(task, [params], seeds, threads=1, options=opts, phases=phases)
+
+        return f
 
 
 @dataclass(frozen=True)
@@ -81,26 +136,28 @@ class Evolution(Kind):
         return "sensor" if self.structure else str(task["controller"])
 
     def config(self, cfg: Mapping[str, Any], job: Any, steps: int) -> dict[str, Any]:
-        """The evolution config (:mod:`evolve.config` keys) of ``job``, its generations sized to
-        the budget: ``budget // ((popsize * seeds + 1) * steps)`` generations, each ``popsize``
-        candidates on the training seeds and the generation's best once more on one held-out
-        seed."""
+        """The evolution config (:mod:`evolve.config` keys) of ``job``: generations until the
+        one whose env steps reach the job's budget (the whole budget is used), each
+        ``popsize`` candidates on the training seeds and the generation's best once more on
+        one held-out training seed; the best so far kept at the snapshots below the budget."""
         t, c = cfg["tasks"][job.task], cfg["contenders"][job.contender]
         seed, n = int(job.seed), int(t["evolve"]["seeds"])
-        per_gen = (c["popsize"] * n + 1) * steps
         search: dict[str, Any] = {"start": "paper"}
         strategy: dict[str, Any] = {"name": self.strategy, "popsize": c["popsize"]}
         if self.structure:
             search["empty"] = list(t["evolve"]["empty"])
+            search["empty_outputs"] = t["evolve"].get("empty_outputs", "zero")
             if t["evolve"]["frozen"] is not None:
                 search["frozen"] = list(t["evolve"]["frozen"])
         else:
             search["params"] = list(t["evolve"]["params"])
             strategy["sigma0"] = c["sigma0"]
+        envs = env_seeds(seed)
         return {
             "name": f"{job.task}_{job.contender}_{job.tag}",
             "seed": seed,
-            "generations": max(1, cfg["budget"] // per_gen),
+            "budget": budget(cfg, job),
+            "snapshots": snapshots(cfg, job),
             "task": {
                 "env_id": t["env_id"],
                 "seconds": float(t["seconds"]),
@@ -110,10 +167,10 @@ class Evolution(Kind):
             },
             "search": search,
             "strategy": strategy,
-            # training episodes: seeds 100 * seed + i, never the held-out ones (>= evaluation.seed)
+            # training episodes from the seed's own range, never a held-out one
             "evaluation": {
-                "seeds": [100 * seed + i for i in range(n)],
-                "heldout_seeds": [100 * seed + 50],
+                "seeds": [envs[i] for i in range(n)],
+                "heldout_seeds": [envs[n]],
                 "threads": 1,
                 "chunk_size": c["popsize"],
             },
@@ -121,17 +178,30 @@ class Evolution(Kind):
         }
 
     def train(self, cfg: Mapping[str, Any], job: Any, out: Path, steps: int) -> dict[str, Any]:
+        import json
+
         from evolve.api import evolve
         from evolve.config import resolve
 
-        res = evolve(resolve(self.config(cfg, job, steps)), job.train_dir(out), resume=True)
-        return {"env_steps": res.env_steps, "wall_time": round(res.wall_time, 3)}
+        d = job.train_dir(out)
+        res = evolve(resolve(self.config(cfg, job, steps)), d, resume=True)
+        index = d / "snapshots" / "index.json"
+        snaps = json.loads(index.read_text()) if index.is_file() else []
+        keys = ("budget", "env_steps", "wall_time", "cpu_time")
+        return {"env_steps": res.env_steps, "wall_time": round(res.wall_time, 3),
+                "cpu_time": round(res.cpu_time, 3), "budget": budget(cfg, job),
+                "snapshots": [{k: s.get(k) for k in keys} for s in snaps]}  # fmt: skip
 
     def evaluator(self, cfg: Mapping[str, Any], job: Any, out: Path) -> Evaluator:
         from amos_gym.rollout import evaluate
 
-        best = job.train_dir(out) / "best.json"
-        return lambda task, seeds, opts: evaluate(task, [best], seeds, threads=1, options=opts)
+        d = job.train_dir(out)
+
+        def f(task, seeds, opts, phases=None, snapshot=None):
+            best = d / "best.json" if snapshot is None else d / "snapshots" / f"{snapshot}.json"
+            return evaluate(task, [best], seeds, threads=1, options=opts, phases=phases)
+
+        return f
 
 
 @dataclass(frozen=True)
@@ -165,31 +235,40 @@ class Learner(Kind):
         override = dict(c["override"])
         if "n_envs" in override:
             hp = zoo.scale_to_envs(hp, override["n_envs"])
-        section = {**hp.raw, **override, "n_timesteps": cfg["budget"]}
+        section = {**hp.raw, **override, "n_timesteps": budget(cfg, job)}
         return zoo.parse(section, self.algorithm, env_id)
 
     def train(self, cfg: Mapping[str, Any], job: Any, out: Path, steps: int) -> dict[str, Any]:
         from amos_gym.bench import agents
 
         res = agents.train(job.train_dir(out), self.hyperparams(cfg, job),
-                           dict(cfg["tasks"][job.task]["env_kwargs"]), steps, int(job.seed),
-                           cfg["budget"], cfg["checkpoint_every"])  # fmt: skip
-        return {"env_steps": res["env_steps"], "wall_time": res["wall_time"]}
+                           dict(cfg["tasks"][job.task]["env_kwargs"]), steps,
+                           int(job.seed), budget(cfg, job), cfg["checkpoint_every"],
+                           env_seed=env_seeds(int(job.seed))[0],
+                           snapshots=snapshots(cfg, job))  # fmt: skip
+        return {"env_steps": res["env_steps"], "wall_time": res["wall_time"],
+                "cpu_time": res.get("cpu_time"), "budget": budget(cfg, job),
+                "snapshots": res.get("snapshots", [])}  # fmt: skip
 
     def evaluator(self, cfg: Mapping[str, Any], job: Any, out: Path) -> Evaluator:
         from amos_gym.bench import agents
         from amos_gym.rollout import evaluate_policy
 
         hp, d = self.hyperparams(cfg, job), job.train_dir(out)
-        return lambda task, seeds, opts: evaluate_policy(
-            task, lambda rows: agents.batch_policy(d, hp, rows), seeds, threads=1, options=opts
-        )
+
+        def f(task, seeds, opts, phases=None, snapshot=None):
+            src = d if snapshot is None else d / "snapshots" / str(snapshot)
+            return evaluate_policy(task, lambda rows: agents.batch_policy(src, hp, rows), seeds,
+                                   threads=1, options=opts, phases=phases)  # fmt: skip
+
+        return f
 
 
 #: Every kind of contender, by the config's ``kind``.
 KINDS: dict[str, Kind] = {
     k.name: k
     for k in (
+        Stand("stand", cost=6),
         Paper("paper", cost=5),
         Evolution("cmaes", cost=4, strategy="cmaes"),
         Evolution("ens3", cost=3, strategy="ens3", structure=True),

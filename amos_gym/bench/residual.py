@@ -17,7 +17,7 @@ paper's controller unchanged.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -237,6 +237,10 @@ class ResidualPolicy:
 
     def reset(self) -> None:
         self.controller.reset()
+
+    def reset_phases(self, seeds: Sequence[int | None]) -> None:
+        """The controller's rows at seeded CPG phases (``LocomotionPolicy.reset_phases``)."""
+        self.controller.reset_phases(seeds)
 
     def predict(self, observation: np.ndarray, deterministic: bool = True):
         u = self.controller.predict(observation, deterministic=True)[0]

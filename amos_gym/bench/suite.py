@@ -1,14 +1,20 @@
 """The benchmark run: train every contender on every task and seed, then evaluate them all the
 same way (:func:`amos_gym.rollout.evaluate` / :func:`~amos_gym.rollout.evaluate_policy`).
 
-A job is (task, contender, training seed); the paper's controllers have no training and one
-job each. A job trains (evolution through :func:`evolve.api.evolve`, RL through
-:mod:`.agents`), then runs ``evaluation.episodes`` deterministic episodes on the held-out
-seeds ``evaluation.seed + i`` (and, on obstacle tasks, the held-out arenas
-``evaluation.arena_seed + i``) under every robustness condition, and writes
-``eval/<task>/<contender>/<seed>.json`` atomically. Jobs run on ``workers`` processes. A run
-that stopped (Ctrl-C stops the running jobs at once) is resumed by running the same folder
-again: finished jobs are skipped, unfinished training continues from its checkpoint.
+A job is (task, contender, training seed); the paper's controllers and the standing baseline
+have no training and one job each. A job trains (evolution through :func:`evolve.api.evolve`,
+RL through :mod:`.agents`) for its budget, keeping its controller at the config's snapshots,
+then runs ``evaluation.episodes`` deterministic episodes (of the task's ``eval_seconds``, with
+its ``eval_kwargs``) on the held-out seeds ``evaluation.seed + i`` under every robustness
+condition, and each snapshot's controller on the same episodes at nominal, and writes
+``eval/<task>/<contender>/<seed>.json`` atomically. Held-out episodes differ in more than their
+start noise: on obstacle tasks each has its held-out arena ``evaluation.arena_seed + i``;
+walking episodes start at a heading uniform in [-pi, pi) and a position uniform in
++-``evaluation.position`` m (drawn from the episode seed; ``evaluation.start``); and the
+controllers' CPGs start at a phase seeded by the episode seed (``evaluation.phases``).
+Jobs run on ``workers`` processes. A run that stopped (Ctrl-C stops the running jobs at
+once) is resumed by running the same folder again: finished jobs are skipped, unfinished
+training continues from its checkpoint.
 
 Folder: ``config.yaml`` (resolved), ``train/<task>/<contender>/<seed>/`` (evolution run folders
 or RL training folders), ``eval/...``, then the report (:mod:`.report`).
@@ -34,7 +40,8 @@ from amos_gym.records import write_json
 
 #: Metrics kept per episode (names of :data:`amos_gym.rollout.metrics.METRICS`).
 METRICS = ("episode_return", "forward_velocity", "distance", "cost_of_transport", "fell",
-           "collision_events", "stuck_time", "ground_covered", "duration")  # fmt: skip
+           "collision_events", "stuck_time", "ground_covered", "duration",
+           "x_position")  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -65,32 +72,77 @@ def jobs(cfg: dict[str, Any]) -> list[Job]:
 
 
 # ---------------------------------------------------------------------------- tasks
-def eval_task(cfg: dict[str, Any], job: Job, env_kwargs: dict[str, Any]):
-    """The :class:`~amos_gym.rollout.Task` a contender is evaluated on (its kind names the
-    controller: ENS3's networks are sensor-driven, so they run as ``sensor`` on every task)."""
+def eval_task(
+    cfg: dict[str, Any], job: Job, env_kwargs: dict[str, Any], seconds: float | None = None
+):
+    """The :class:`~amos_gym.rollout.Task` a contender runs on (its kind names the controller:
+    ENS3's networks are sensor-driven, so they run as ``sensor`` on every task; a ``paper``
+    contender's ``reflexes`` are the controller's); ``seconds``: default the training
+    episodes'."""
     from amos_gym.rollout import Task
 
-    t = cfg["tasks"][job.task]
-    controller = kind_of(cfg, job.contender).controller(t)
-    return Task(t["env_id"], float(t["seconds"]), controller, OBJECTIVE, env_kwargs)
+    t, c = cfg["tasks"][job.task], cfg["contenders"][job.contender]
+    kind = kind_of(cfg, job.contender)
+    reflexes = c.get("reflexes", False) if kind.family == "paper" else False
+    return Task(t["env_id"], float(seconds or t["seconds"]), kind.controller(t), OBJECTIVE,
+                env_kwargs, reflexes=reflexes)  # fmt: skip
 
 
-def heldout(cfg: dict[str, Any], task: Any) -> tuple[list[int], list[dict[str, Any]] | None]:
-    """Held-out episode seeds and, for obstacle tasks, held-out arenas as reset options."""
+def is_walking(task: Any) -> bool:
+    from amos_gym.envs.walk import WalkScenario
+
+    return isinstance(task.scenario(), WalkScenario)
+
+
+def heldout(
+    cfg: dict[str, Any], task: Any
+) -> tuple[list[int], list[dict[str, Any]] | None, list[int] | None]:
+    """Held-out episode seeds, their reset options (obstacle tasks: held-out arenas; walking
+    tasks: a start heading and position drawn from the seed) and the controllers' CPG phase
+    seeds (the episode seeds, or None)."""
     from amos_gym.envs.obstacles import ObstaclesScenario
 
     ev = cfg["evaluation"]
     seeds = [ev["seed"] + i for i in range(ev["episodes"])]
+    phases = list(seeds) if ev.get("phases", False) else None
     if isinstance(task.scenario(), ObstaclesScenario):
-        return seeds, [{"arena_seed": ev["arena_seed"] + i} for i in range(ev["episodes"])]
-    return seeds, None
+        return seeds, [{"arena_seed": ev["arena_seed"] + i} for i in range(len(seeds))], phases
+    if ev.get("start", False) and is_walking(task):
+        return seeds, [start_options(s, float(ev["position"])) for s in seeds], phases
+    return seeds, None, phases
+
+
+def start_options(seed: int, position: float) -> dict[str, Any]:
+    """A walking episode's start, drawn from its seed: heading U[-pi, pi), position U(+-p)^2."""
+    rng = np.random.default_rng([int(seed), 1])  # a stream of its own beside the env's
+    heading = float(rng.uniform(-np.pi, np.pi))
+    x, y = (float(v) for v in rng.uniform(-position, position, 2))
+    return {"heading": heading, "position": (x, y)}
 
 
 # ---------------------------------------------------------------------------- training
 def train(cfg: dict[str, Any], out: Path, job: Job) -> dict[str, Any]:
-    """Train (or finish training) one job; ``{env_steps, wall_time}``."""
+    """Train (or finish training) one job; ``{env_steps, wall_time, budget, snapshots}``."""
     task = eval_task(cfg, job, dict(cfg["tasks"][job.task]["env_kwargs"]))
     return kind_of(cfg, job.contender).train(cfg, job, out, task.steps)
+
+
+def _evaluated(ev: Any, task: Any, opts: list | None, phases: list | None) -> dict[str, Any]:
+    """An evaluation's record; on rough terrain with ``progress``: the trunk's final x over
+    the episode length (m/s; an episode that ended early keeps the x it reached)."""
+    from amos_gym.envs.rough import RoughScenario
+
+    metrics = {m: ev.metrics[m][0].tolist() for m in METRICS}
+    if isinstance(task.scenario(), RoughScenario):
+        metrics["progress"] = (ev.metrics["x_position"][0] / task.seconds).tolist()
+    return {
+        "seeds": list(ev.seeds),
+        "options": opts,
+        "phases": phases,
+        "env_steps": ev.env_steps,
+        "wall_time": round(ev.wall_time, 3),
+        "metrics": metrics,
+    }
 
 
 def run_job(cfg: dict[str, Any], out: str | Path, job: Job) -> dict[str, Any]:
@@ -102,26 +154,28 @@ def run_job(cfg: dict[str, Any], out: str | Path, job: Job) -> dict[str, Any]:
     trained = train(cfg, out, job)
     f = kind_of(cfg, job.contender).evaluator(cfg, job, out)
     t = cfg["tasks"][job.task]
+    nominal = {**t["env_kwargs"], **t["eval_kwargs"]}
     done: dict[tuple, dict[str, Any]] = {}
     record: dict[str, Any] = {"task": job.task, "contender": job.contender, "seed": job.seed,
                               "kind": cfg["contenders"][job.contender]["kind"],
-                              "training": trained, "conditions": {}}  # fmt: skip
+                              "training": trained, "conditions": {}, "snapshots": []}  # fmt: skip
     t0 = time.perf_counter()
-    for name, kwargs in conditions(t["env_kwargs"], cfg["conditions"]).items():
+    grid = conditions(nominal, cfg["conditions"], cfg.get("randomized"))
+    for name, kwargs in grid.items():
         k = key(kwargs)
         if k not in done:
-            task = eval_task(cfg, job, kwargs)
-            seeds, opts = heldout(cfg, task)
-            ev = f(task, seeds, opts)
-            done[k] = {
-                "env_kwargs": kwargs,
-                "seeds": list(ev.seeds),
-                "arena_seeds": None if opts is None else [o["arena_seed"] for o in opts],
-                "env_steps": ev.env_steps,
-                "wall_time": round(ev.wall_time, 3),
-                "metrics": {m: ev.metrics[m][0].tolist() for m in METRICS},
-            }
+            task = eval_task(cfg, job, kwargs, t["eval_seconds"])
+            seeds, opts, phases = heldout(cfg, task)
+            ev = f(task, seeds, opts, phases)
+            done[k] = {"env_kwargs": kwargs, **_evaluated(ev, task, opts, phases)}
         record["conditions"][name] = done[k]
+    task = eval_task(cfg, job, nominal, t["eval_seconds"])
+    seeds, opts, phases = heldout(cfg, task)
+    for snap in trained.get("snapshots", []):
+        ev = f(task, seeds, opts, phases, snapshot=snap["budget"])
+        record["snapshots"].append(
+            {**snap, "metrics": _evaluated(ev, task, opts, phases)["metrics"]}
+        )
     record["eval_wall_time"] = round(time.perf_counter() - t0, 3)
     write_json(path, record)
     return record
@@ -206,7 +260,9 @@ def records(out: str | Path) -> list[dict[str, Any]]:
 
 
 def summary(values: list[float]) -> tuple[float, float]:
-    """(mean, std) of finite values (NaN, NaN if none)."""
+    """(mean, std with ddof = 1) of finite values (NaN, NaN if none; std NaN for one value)."""
     v = np.asarray(values, dtype=float)
     v = v[np.isfinite(v)]
-    return (float(v.mean()), float(v.std())) if v.size else (float("nan"), float("nan"))
+    if not v.size:
+        return float("nan"), float("nan")
+    return float(v.mean()), float(v.std(ddof=1)) if v.size > 1 else float("nan")

@@ -197,6 +197,14 @@ class _Policy:
         point (see ``LocomotionController.reset``)."""
         self.controller.reset(seed)
 
+    def reset_phases(self, seeds: Sequence[int | None]) -> None:
+        """One row per seed, each back to rest with its CPG at the seeded point of
+        ``reset(seed)`` (None: the rest state), as a batch-1 policy reset with that seed."""
+        seeds = list(seeds)
+        if self.controller.batch != len(seeds):
+            self.controller = self._make(len(seeds))
+        self.controller.reset_rows(np.arange(len(seeds)), seeds)
+
     def _batch(self, obs: np.ndarray, episode_start: np.ndarray | None) -> tuple[np.ndarray, bool]:
         obs = np.asarray(obs, dtype=float)
         single = obs.ndim == 1

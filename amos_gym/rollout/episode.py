@@ -45,6 +45,7 @@ def run_episode(
     steps: int | None = None,
     *,
     options: Mapping[str, Any] | None = None,
+    phase: int | None = None,
     observations: bool = True,
     video: str | Path | None = None,
     video_every: int = 1,
@@ -57,12 +58,16 @@ def run_episode(
     ``schedule`` switches the patterns of a locomotion policy (``[(step, pattern), ...]``, as in
     Figs. 12-16); ``video`` writes the frames of ``env.render()`` (``render_mode="rgb_array"``)
     to a file, every ``video_every``-th step (the frame rate scaled to match);
-    ``observations`` records the observation groups; a policy whose controller has
+    ``phase`` seeds the CPG's start (``policy.reset(seed=phase)``, as :func:`~amos_gym.rollout.
+    evaluate`'s ``phases``); ``observations`` records the observation groups; a policy whose controller has
     ``preprocessing()`` (the sensor-driven one) has its NP1..NP4 and I1..I5 signals recorded.
     """
     check_reach(env, policy)
     obs, info = env.reset(seed=seed, options=dict(options) if options else None)
-    policy.reset()
+    if phase is None:
+        policy.reset()
+    else:
+        policy.reset(seed=phase)
     structure = env.unwrapped.observation_structure if observations else None
     recorder = Recorder(info, structure=structure, actions=True, capacity=steps or 256)
     signals: dict[str, list[float]] = {}

@@ -196,11 +196,14 @@ def evaluate(
     groups: Sequence[str] | str | None = None,
     keep_traces: bool = False,
     options: Sequence[Mapping[str, Any] | None] | None = None,
+    phases: Sequence[int | None] | None = None,
 ) -> Evaluation:
     """Evaluate every candidate of ``population`` on every seed of ``seeds``.
 
     ``options``: reset options, one per seed (e.g. ``{"arena_seed": k}`` for the obstacle
-    task), as ``env.reset(seed=seed, options=...)`` takes them.
+    task), as ``env.reset(seed=seed, options=...)`` takes them. ``phases``: one seed per
+    episode seed of the controller's CPG start (``policy.reset(seed=...)``; None: the rest
+    state, as without ``phases``).
     ``population``: a (B, k) array over the parameter ``groups`` (the rest from ``task.params``),
     a sequence of ``ParameterSet``, a sequence of ``Network`` of one topology (structure
     evolution), or evolved controllers (``best.json`` paths or ``Best``). ``threads``: physics
@@ -215,6 +218,8 @@ def evaluate(
     b, s = len(values), len(seeds)
     if options is not None and len(options) != s:
         raise ValueError(f"got {len(options)} reset options for {s} seeds")
+    if phases is not None and len(phases) != s:
+        raise ValueError(f"got {len(phases)} CPG phase seeds for {s} seeds")
     rows = Rows(task.scenario(), b * s, threads=threads or default_threads())
     try:
         policy = make_policy(
@@ -223,7 +228,8 @@ def evaluate(
             np.repeat(values, s, axis=0),
             None if nets is None else [n for n in nets for _ in seeds],
         )
-        traces = _run(task, rows, policy, seeds * b, None if options is None else list(options) * b)
+        traces = _run(task, rows, policy, seeds * b, None if options is None else list(options) * b,
+                      None if phases is None else list(phases) * b)  # fmt: skip
     finally:
         rows.close()
     return _evaluation(task, traces, b, seeds, keep_traces, t0)
@@ -245,9 +251,12 @@ def evaluate_policy(
     threads: int | None = None,
     keep_traces: bool = False,
     options: Sequence[Mapping[str, Any] | None] | None = None,
+    phases: Sequence[int | None] | None = None,
 ) -> Evaluation:
     """Evaluate one policy of any kind (an SB3 model, a residual policy, ...) on every seed of
-    ``seeds``, with the same rows, steps, traces and metrics as :func:`evaluate`.
+    ``seeds``, with the same rows, steps, traces and metrics as :func:`evaluate`. ``phases``:
+    as for :func:`evaluate`, for policies that hold a CPG (``reset_phases``); a policy without
+    one ignores them.
 
     ``make(rows)`` builds the policy for ``rows`` (``rows.n == len(seeds)`` rows, one episode
     each; ``rows.observation_structure`` describes the observation). The result has B = 1.
@@ -258,9 +267,11 @@ def evaluate_policy(
         raise ValueError("evaluate_policy needs at least one seed")
     if options is not None and len(options) != len(seeds):
         raise ValueError(f"got {len(options)} reset options for {len(seeds)} seeds")
+    if phases is not None and len(phases) != len(seeds):
+        raise ValueError(f"got {len(phases)} CPG phase seeds for {len(seeds)} seeds")
     rows = Rows(task.scenario(), len(seeds), threads=threads or default_threads())
     try:
-        traces = _run(task, rows, make(rows), seeds, options)
+        traces = _run(task, rows, make(rows), seeds, options, phases)
     finally:
         rows.close()
     return _evaluation(task, traces, 1, seeds, keep_traces, t0)
@@ -298,6 +309,7 @@ def _run(
     policy: BatchPolicy,
     seeds: Sequence[int],
     options: Sequence[Mapping[str, Any] | None] | None = None,
+    phases: Sequence[int | None] | None = None,
 ) -> list[Trace]:
     """Every row from its reset to its end under ``policy``; one Trace per row. The task's length
     truncates as a ``TimeLimit`` of that many steps does."""
@@ -305,6 +317,8 @@ def _run(
     live = np.arange(n)
     obs, info = rows.reset(live, [seeding.np_random(seed)[0] for seed in seeds], options)
     policy.reset()
+    if phases is not None and hasattr(policy, "reset_phases"):
+        policy.reset_phases(list(phases))
     recorder = Recorder(info, capacity=steps)
     for _ in range(steps):
         action, _ = policy.predict(obs, deterministic=True)

@@ -2,14 +2,14 @@
 # ppo.yml). The action is the controller's motor output plus a learned correction bounded by
 # `scale` (amos_gym.bench.residual); the policy observes the env's observation and the
 # controller's output. Same PPO settings as ppo.yml.
-AmosWD06-v0: &walk
-  n_timesteps: !!float 1e5
+AmosWD06-v1: &walk
+  n_timesteps: !!float 3e5
   policy: MlpPolicy
-  n_envs: 4
+  n_envs: 16
   normalize: true
   env_wrapper:
     - amos_gym.bench.residual.ResidualWrapper: {controller: forward, scale: 0.3}
-  n_steps: 512
+  n_steps: 128
   batch_size: 64
   gamma: 0.99
   gae_lambda: 0.95
@@ -18,7 +18,9 @@ AmosWD06-v0: &walk
   learning_rate: !!float 3e-4
   clip_range: 0.2
   policy_kwargs: "dict(log_std_init=-1.0, net_arch=dict(pi=[64, 64], vf=[64, 64]))"
-AmosWD08-v0: *walk
+AmosWD08-v1: *walk
+AmosWD06Rough-v0: *walk
+AmosWD08Rough-v0: *walk
 AmosWD06Obstacles-v0:
   <<: *walk
   env_wrapper:

@@ -255,3 +255,28 @@ def test_trace_foot_contacts_do_not_depend_on_the_observation() -> None:
     assert traces[0].foot_contacts.max() > 0 and traces[0].steps == 40
     assert "foot_contacts" in traces[0].observations
     assert "foot_contacts" not in traces[1].observations
+
+
+def test_evaluate_with_options_and_phases_equals_run_episode() -> None:
+    """Seeded CPG phases (and reset options) give evaluate the numbers of run_episode with
+    ``policy.reset(seed=...)`` on gym.make, and the phases change the episodes."""
+    task = Task("AmosWD06Obstacles-v0", 2.0, "sensor", env_kwargs={"sensor_noise": 0.05})
+    pop, seeds = _population(2), (3, 11)
+    opts = [{"arena_seed": 7}, {"arena_seed": 8}]
+    ev = evaluate(task, pop, seeds, threads=2, options=opts, phases=[5, 6])
+    plain = evaluate(task, pop, seeds, threads=1, options=opts)
+    assert not np.array_equal(ev.metrics["x_position"], plain.metrics["x_position"])
+    for i in (0, 1):
+        for j, seed in enumerate(seeds):
+            env = task.make_env()
+            pol = _policy(task, env, pop[i])
+            tr = run_episode(env, pol, seed, steps=task.steps, options=opts[j], phase=5 + j)
+            env.close()
+            for name, value in M.compute(tr).items():
+                assert abs(ev.metrics[name][i, j] - value) <= 1e-9, (name, i, seed)
+
+
+def test_phases_must_match_the_seeds() -> None:
+    task = _task("AmosWD06-v0")
+    with pytest.raises(ValueError, match="CPG phase seeds"):
+        evaluate(task, _population(1), (1, 2), phases=[1])
