@@ -1,0 +1,386 @@
+"""Statistics of a benchmark's eval records, after Agarwal et al. 2021 (``rliable``).
+
+- **Normalised score** of a job on a task: ``(R - R_stand) / (R_paper - R_stand)``, where ``R``
+  is the job's mean held-out return and ``R_stand``, ``R_paper`` the mean returns of the
+  ``stand`` contender (holds the start posture) and of the contender ``paper`` (the paper's
+  hand-set controller) at the nominal condition. Standing scores 0 and the paper's controller
+  at nominal 1, as Atari scores are normalised by random and human play. The same (nominal)
+  normalisers serve every condition and every snapshot.
+- **Score matrices**: per contender, (runs = training seeds, tasks), over the tasks it runs
+  (a contender that skips a task is aggregated over its own tasks; :class:`Scores` names them).
+  An untrained contender (``paper``, ``stand``) is one run.
+- **IQM** (the 25 % trimmed mean over runs and tasks) with 95 % stratified-bootstrap CIs
+  (:func:`rliable.library.get_interval_estimates`, resampling runs within each task), per
+  condition, per snapshot budget and per task; **performance profiles** (score distributions,
+  the fraction of runs and tasks above each threshold) with CIs; the **probability of
+  improvement** over the paper. Every bootstrap draws from ``numpy.random.RandomState(seed)``
+  afresh, so the same records give the same intervals.
+- **Probability of improvement over the paper**: the paper's controller is deterministic and
+  untrained, so it is one run per task whose score is 1 at nominal (its normalised score
+  elsewhere). rliable's :func:`~rliable.metrics.probability_of_improvement` with that (1, tasks)
+  matrix is, per task, the Mann-Whitney U over ``n x 1`` pairs: the fraction of the
+  contender's runs that score above the paper's, ties counting one half, averaged over tasks.
+  The bootstrap (:class:`rliable.library.StratifiedIndependentBootstrap`) resamples the
+  contender's runs; resampling the paper's single run changes nothing, so the CI is the
+  uncertainty over training seeds only: the paper's episode-to-episode spread is not in it (it
+  is in the tables, over episodes). :func:`improvement` computes the same number as rliable
+  (``tests/bench/test_stats.py``) without its per-resample SciPy call.
+- **Mean +- std**: over training seeds (``ddof = 1``) of each job's mean over its episodes; an
+  untrained contender's spread is the std over its episodes (``ddof = 1``), marked
+  ``over: episodes``.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+#: The contender whose nominal mean return scores 1.
+UPPER = "paper"
+#: The kind whose nominal mean return scores 0.
+LOWER_KIND = "stand"
+#: Confidence of every interval.
+CONFIDENCE = 0.95
+#: Thresholds of the performance profiles (normalised score).
+TAU = tuple(np.round(np.linspace(-0.5, 2.0, 51), 3).tolist())
+
+
+# ---------------------------------------------------------------------------- the records
+def family(cfg: Mapping[str, Any], contender: str) -> str:
+    """``baseline`` (stand), ``paper``, ``evolution`` or ``rl``."""
+    from amos_gym.bench.contenders import KINDS
+
+    kind = cfg["contenders"][contender]["kind"]
+    if kind == LOWER_KIND:
+        return "baseline"
+    k = KINDS.get(kind)
+    return k.family if k is not None else "baseline"
+
+
+def trains(cfg: Mapping[str, Any], contender: str) -> bool:
+    """Whether a contender is trained (one job per training seed)."""
+    return family(cfg, contender) in ("evolution", "rl")
+
+
+def lower_contender(cfg: Mapping[str, Any]) -> str | None:
+    """The first contender of kind ``stand`` (the normaliser's 0), if any."""
+    return next((n for n, c in cfg["contenders"].items() if c["kind"] == LOWER_KIND), None)
+
+
+def episode_mean(metrics: Mapping[str, Sequence[float]], metric: str = "episode_return") -> float:
+    """The mean of a metric over a job's episodes (finite values), NaN if it has none."""
+    v = np.asarray(metrics.get(metric, []), dtype=float)
+    v = v[np.isfinite(v)]
+    return float(v.mean()) if v.size else float("nan")
+
+
+def mean_std(values: Iterable[float]) -> tuple[float, float, int]:
+    """``(mean, std with ddof = 1, n)`` of the finite values; std NaN below 2 values."""
+    v = np.asarray(list(values), dtype=float)
+    v = v[np.isfinite(v)]
+    if not v.size:
+        return float("nan"), float("nan"), 0
+    return float(v.mean()), float(v.std(ddof=1)) if v.size > 1 else float("nan"), int(v.size)
+
+
+def points(rec: Mapping[str, Any]) -> list[dict[str, Any]]:
+    """A trained job's evaluations along training: its snapshots, then the final evaluation
+    (nominal) at the training budget unless a snapshot has that budget; by budget."""
+    pts = [dict(s) for s in rec.get("snapshots") or []]
+    tr = rec.get("training") or {}
+    nominal = (rec.get("conditions") or {}).get("nominal")
+    if nominal and tr.get("budget") and all(p["budget"] != tr["budget"] for p in pts):
+        pts.append({"budget": tr["budget"], "env_steps": tr.get("env_steps"),
+                    "wall_time": tr.get("wall_time"), "metrics": nominal["metrics"]})  # fmt: skip
+    return sorted(pts, key=lambda p: p["budget"])
+
+
+def by_job(recs: Iterable[Mapping[str, Any]]) -> dict[tuple[str, str], dict[Any, Any]]:
+    """``{(task, contender): {seed: record}}``."""
+    out: dict[tuple[str, str], dict[Any, Any]] = {}
+    for r in recs:
+        out.setdefault((r["task"], r["contender"]), {})[r["seed"]] = r
+    return out
+
+
+# ---------------------------------------------------------------------------- normalisation
+def normalisers(cfg: Mapping[str, Any], recs: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
+    """``{task: {"stand": R_stand, "paper": R_paper}}`` at nominal, for the tasks that have both
+    (and where they differ)."""
+    jobs, lower = by_job(recs), lower_contender(cfg)
+    out: dict[str, Any] = {}
+    for task in cfg["tasks"]:
+        lo, hi = jobs.get((task, lower or "")), jobs.get((task, UPPER))
+        if not lo or not hi:
+            continue
+        rlo = episode_mean(next(iter(lo.values()))["conditions"]["nominal"]["metrics"])
+        rhi = episode_mean(next(iter(hi.values()))["conditions"]["nominal"]["metrics"])
+        if np.isfinite(rlo) and np.isfinite(rhi) and rhi != rlo:
+            out[task] = {"stand": rlo, "paper": rhi}
+    return out
+
+
+def normalise(value: float | np.ndarray, norm: Mapping[str, float]) -> Any:
+    """The normalised score of a return (or an array of them)."""
+    return (np.asarray(value, dtype=float) - norm["stand"]) / (norm["paper"] - norm["stand"])
+
+
+@dataclass
+class Scores:
+    """A contender's normalised scores, ``values[run, task]``; ``missing`` says what was left
+    out (tasks without normaliser or record, seeds without a record on every task)."""
+
+    contender: str
+    tasks: list[str]
+    seeds: list[Any]
+    values: np.ndarray
+    all_tasks: bool
+    missing: list[str] = field(default_factory=list)
+
+
+def _metrics_at(rec: Mapping[str, Any], condition: str, budget: int | None) -> Any:
+    if budget is None:
+        c = (rec.get("conditions") or {}).get(condition)
+        return c["metrics"] if c else None
+    return next((p["metrics"] for p in points(rec) if p["budget"] == budget), None)
+
+
+def scores(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]],
+           norm: Mapping[str, Any], condition: str = "nominal",
+           budget: int | None = None) -> dict[str, Scores]:  # fmt: skip
+    """Every contender's :class:`Scores` under ``condition`` at the end of training, or (with
+    ``budget``) at that snapshot (nominal; trained contenders only)."""
+    jobs, out = by_job(recs), {}
+    for cname, c in cfg["contenders"].items():
+        if budget is not None and not trains(cfg, cname):
+            continue
+        tasks, missing, table = [], [], {}
+        for task in c["tasks"]:
+            if task not in norm:
+                missing.append(f"{task}: no normaliser")
+                continue
+            per = {}
+            for seed, r in (jobs.get((task, cname)) or {}).items():
+                m = _metrics_at(r, condition, budget)
+                if m is not None:
+                    per[seed] = float(normalise(episode_mean(m), norm[task]))
+            if not per:
+                missing.append(f"{task}: no record")
+                continue
+            tasks.append(task)
+            table[task] = per
+        if not tasks:
+            continue
+        seeds = sorted(set.intersection(*(set(table[t]) for t in tasks)), key=str)
+        for t in tasks:
+            gone = sorted(set(table[t]) - set(seeds), key=str)
+            if gone:
+                missing.append(f"{t}: seeds {gone} lack another task")
+        if not seeds:
+            continue
+        vals = np.array([[table[t][s] for t in tasks] for s in seeds], dtype=float)
+        out[cname] = Scores(cname, tasks, seeds, vals, set(tasks) == set(cfg["tasks"]), missing)
+    return out
+
+
+# ---------------------------------------------------------------------------- estimates
+def iqm(values: np.ndarray) -> float:
+    """The interquartile mean (25 % trimmed mean) of every run and task
+    (:func:`rliable.metrics.aggregate_iqm`)."""
+    from rliable import metrics
+
+    return float(metrics.aggregate_iqm(np.asarray(values, dtype=float)))
+
+
+def bootstrap(data: np.ndarray | list[np.ndarray], func: Callable[..., np.ndarray],
+              reps: int = 2000, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """``(point, ci)`` of ``func`` by rliable's stratified bootstrap (percentile, 95 %);
+    ``ci[0]`` the lower bounds, ``ci[1]`` the upper ones; a fixed ``seed``."""
+    from rliable import library
+
+    with warnings.catch_warnings():  # arch: random_state is deprecated (still what rliable passes)
+        warnings.simplefilter("ignore", FutureWarning)
+        warnings.simplefilter("ignore", RuntimeWarning)
+        p, c = library.get_interval_estimates({"x": data}, func, reps=reps,
+                                              confidence_interval_size=CONFIDENCE,
+                                              random_state=np.random.RandomState(seed))  # fmt: skip
+    return np.asarray(p["x"], dtype=float), np.asarray(c["x"], dtype=float)
+
+
+def iqm_ci(values: np.ndarray, reps: int = 2000, seed: int = 0) -> dict[str, Any]:
+    """``{"iqm", "ci": [lo, hi], "runs", "tasks"}`` of a (runs, tasks) matrix. One run (an
+    untrained contender): no bootstrap, the CI is the point (no training seeds to vary)."""
+    values = np.asarray(values, dtype=float)
+    point = iqm(values)
+    if values.shape[0] < 2:
+        return {"iqm": point, "ci": [point, point], "runs": int(values.shape[0]),
+                "tasks": int(values.shape[1])}  # fmt: skip
+    _, ci = bootstrap(values, lambda x: np.array([iqm(x)]), reps, seed)
+    return {"iqm": point, "ci": [float(ci[0, 0]), float(ci[1, 0])],
+            "runs": int(values.shape[0]), "tasks": int(values.shape[1])}  # fmt: skip
+
+
+def improvement(x: np.ndarray, y: np.ndarray) -> float:
+    """P(X > Y) averaged over tasks, for score matrices (runs, tasks): per task the fraction of
+    run pairs where X's is above Y's, ties one half; :func:`rliable.metrics.
+    probability_of_improvement`'s value (its Mann-Whitney U over ``n_x * n_y``)."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    gt = (x[:, None, :] > y[None, :, :]).mean(axis=(0, 1))
+    eq = (x[:, None, :] == y[None, :, :]).mean(axis=(0, 1))
+    return float(np.mean(gt + 0.5 * eq))
+
+
+def improvement_ci(x: np.ndarray, y: np.ndarray, reps: int = 2000,
+                   seed: int = 0) -> dict[str, Any]:  # fmt: skip
+    """``{"p", "ci"}``: :func:`improvement` of ``x`` over ``y`` with the 95 % CI of rliable's
+    independent stratified bootstrap of both matrices."""
+    point = improvement(x, y)
+    if x.shape[0] < 2 and y.shape[0] < 2:
+        return {"p": point, "ci": [point, point]}
+    _, ci = bootstrap([x, y], lambda a, b: np.array([improvement(a, b)]), reps, seed)
+    return {"p": point, "ci": [float(ci[0, 0]), float(ci[1, 0])]}
+
+
+def profile(values: np.ndarray, tau: Sequence[float] = TAU, reps: int = 2000,
+            seed: int = 0) -> dict[str, Any]:  # fmt: skip
+    """The score distribution (fraction of runs and tasks scoring above each ``tau``,
+    :func:`rliable.library.score_distributions`) with its 95 % CI band."""
+    from rliable import library
+
+    tau = np.asarray(tau, dtype=float)
+    values = np.asarray(values, dtype=float)
+
+    def func(s: np.ndarray) -> np.ndarray:
+        return np.asarray(library.score_distributions(s, tau), dtype=float)
+
+    point = func(values)
+    if values.shape[0] < 2:
+        return {"profile": point.tolist(), "ci": [point.tolist(), point.tolist()]}
+    _, ci = bootstrap(values, func, reps, seed)
+    return {"profile": point.tolist(), "ci": ci.tolist()}
+
+
+# ---------------------------------------------------------------------------- everything
+def _matrix(s: Scores) -> dict[str, Any]:
+    return {"tasks": s.tasks, "seeds": s.seeds, "values": s.values.tolist(),
+            "all_tasks": s.all_tasks, "missing": s.missing}  # fmt: skip
+
+
+def summary(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]],
+            norm: Mapping[str, Any]) -> dict[str, Any]:  # fmt: skip
+    """``{task: {contender: {"over", "seeds", "conditions": {cond: {metric: {"mean", "std",
+    "n"}}}, "training": {...}}}}``: over seeds (ddof 1) of the job means for trained
+    contenders, over episodes (ddof 1) for untrained ones; ``score`` is the normalised return."""
+    jobs, out = by_job(recs), {}
+    for task in cfg["tasks"]:
+        out[task] = {}
+        for cname in cfg["contenders"]:
+            rs = list((jobs.get((task, cname)) or {}).values())
+            if not rs:
+                continue
+            over = "seeds" if trains(cfg, cname) else "episodes"
+            conds: dict[str, Any] = {}
+            for cond in rs[0]["conditions"]:
+                per = {}
+                for m in rs[0]["conditions"][cond]["metrics"]:
+                    if over == "episodes":
+                        vals = rs[0]["conditions"][cond]["metrics"][m]
+                    else:
+                        vals = [episode_mean(r["conditions"][cond]["metrics"], m) for r in rs
+                                if cond in r["conditions"]]  # fmt: skip
+                    mu, sd, n = mean_std(vals)
+                    per[m] = {"mean": mu, "std": sd, "n": n}
+                if task in norm and "episode_return" in per:
+                    r = per["episode_return"]
+                    scale = abs(norm[task]["paper"] - norm[task]["stand"])
+                    per["score"] = {"mean": float(normalise(r["mean"], norm[task])),
+                                    "std": r["std"] / scale, "n": r["n"]}  # fmt: skip
+                conds[cond] = per
+            tr = [r.get("training") or {} for r in rs]
+            training = {k: dict(zip(("mean", "std", "n"), mean_std(t.get(k, np.nan) for t in tr),
+                                    strict=True))
+                        for k in ("env_steps", "wall_time", "budget")}  # fmt: skip
+            out[task][cname] = {"over": over, "seeds": [r["seed"] for r in rs],
+                                "conditions": conds, "training": training}  # fmt: skip
+    return out
+
+
+def compute(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]], reps: int = 2000,
+            seed: int = 0) -> dict[str, Any]:  # fmt: skip
+    """The ``statistics`` section of ``results.json`` (plain JSON types)."""
+    norm = normalisers(cfg, recs)
+    conds = list(dict.fromkeys(c for r in recs for c in r.get("conditions", {})))
+    res: dict[str, Any] = {
+        "reps": reps, "seed": seed, "confidence": CONFIDENCE,
+        "normalisation": {"lower": lower_contender(cfg), "upper": UPPER, "condition": "nominal",
+                          "tasks": norm,
+                          "unnormalised": [t for t in cfg["tasks"] if t not in norm]},
+        "summary": summary(cfg, recs, norm),
+        "scores": {}, "iqm": {}, "improvement": {}, "per_task": {}, "profiles": {},
+        "snapshots": {}, "per_task_snapshots": {},
+    }  # fmt: skip
+    for cond in conds:
+        sc = scores(cfg, recs, norm, cond)
+        res["scores"][cond] = {c: _matrix(s) for c, s in sc.items()}
+        res["iqm"][cond] = {c: {**iqm_ci(s.values, reps, seed), "task_names": s.tasks,
+                                "all_tasks": s.all_tasks}
+                            for c, s in sc.items()}  # fmt: skip
+        ref = sc.get(UPPER)
+        res["improvement"][cond] = {}
+        if ref is not None:
+            for c, s in sc.items():
+                if c == UPPER:
+                    continue
+                shared = [t for t in s.tasks if t in ref.tasks]
+                if not shared:
+                    continue
+                x = s.values[:, [s.tasks.index(t) for t in shared]]
+                y = ref.values[:, [ref.tasks.index(t) for t in shared]]
+                res["improvement"][cond][c] = {**improvement_ci(x, y, reps, seed),
+                                               "task_names": shared}  # fmt: skip
+        res["per_task"][cond] = {
+            t: {c: {**iqm_ci(s.values[:, [k]], reps, seed), "seeds": s.seeds}
+                for c, s in sc.items() for k, tt in enumerate(s.tasks) if tt == t}
+            for t in cfg["tasks"]
+        }  # fmt: skip
+        if cond == "nominal":
+            res["profiles"] = {"tau": list(TAU), "condition": cond,
+                               "contenders": {c: profile(s.values, TAU, reps, seed)
+                                              for c, s in sc.items()}}  # fmt: skip
+    budgets = sorted({p["budget"] for r in recs for p in points(r)} if recs else set())
+    for b in budgets:
+        sc = scores(cfg, recs, norm, "nominal", budget=b)
+        for c, s in sc.items():
+            res["snapshots"].setdefault(c, {})[str(b)] = {
+                **iqm_ci(s.values, reps, seed),
+                "task_names": s.tasks,
+                "all_tasks": s.all_tasks,
+            }
+    jobs = by_job(recs)
+    for task in cfg["tasks"]:
+        if task not in norm:
+            continue
+        res["per_task_snapshots"][task] = {}
+        for cname in cfg["contenders"]:
+            if not trains(cfg, cname) or not jobs.get((task, cname)):
+                continue
+            rows = []
+            for b in budgets:
+                at = [next((p for p in points(r) if p["budget"] == b), None)
+                      for r in jobs[(task, cname)].values()]  # fmt: skip
+                at = [p for p in at if p is not None]
+                if not at:
+                    continue
+                v = np.array([[float(normalise(episode_mean(p["metrics"]), norm[task]))]
+                              for p in at])  # fmt: skip
+                est = iqm_ci(v, reps, seed)
+                steps = mean_std(p.get("env_steps", np.nan) for p in at)[0]
+                wall = mean_std(p.get("wall_time", np.nan) for p in at)[0]
+                rows.append({"budget": b, **est, "env_steps": steps, "wall_time": wall})
+            if rows:
+                res["per_task_snapshots"][task][cname] = rows
+    return res
