@@ -1,10 +1,14 @@
-"""The results folder of a benchmark run: ``results.json`` (every number, with the code version,
-the config and the machine), ``table.md`` (mean +- std over training seeds, the paper's
-figures alongside), ``learning_curves.png``, ``speed.png`` and ``robustness.png``.
+"""The results folder of a benchmark run: ``results.json`` (every number, the code version,
+the config, the machine and a ``statistics`` section, :func:`.stats.compute`), ``table.md``
+(the tables and the findings) and the figures (:data:`FIGURES`).
 
-Aggregation: each job's value is the mean over its held-out episodes; a contender's figure is
-the mean +- std of those over its training seeds. The paper's controllers are deterministic
-and untrained (one job), so their +- is the std over the episodes.
+Aggregation (:mod:`.stats`): a job's value is the mean over its held-out episodes. A trained
+contender's table cell is the mean ± std (``ddof = 1``) of those over its training seeds; an
+untrained contender (``paper``, ``stand``) is one job, its ± is the std over the episodes
+(``ddof = 1``) and its return spread has its own column. Scores are normalised per task
+(``stand`` 0, ``paper`` at nominal 1) and aggregated as the IQM with 95 % stratified-bootstrap
+CIs. The report reads only the results folder (``config.yaml``'s resolved config, ``eval/``,
+``train/``, ``starts.json``), so it works on a partial run.
 """
 
 from __future__ import annotations
@@ -15,26 +19,38 @@ import json
 import os
 import platform
 import warnings
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from importlib import metadata
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from amos_gym.bench import suite
-from amos_gym.bench.contenders import KINDS
+from amos_gym.bench import stats
 from amos_gym.records import atomic_write, code_version, write_json
+
+#: ``results.json``'s format version: 2 adds ``statistics`` and drops ``results``.
+FORMAT_VERSION = 2
 
 #: Table columns: metric -> (heading, scale, format).
 COLUMNS: dict[str, tuple[str, float, str]] = {
-    "episode_return": ("return", 1.0, "{:.1f}"),
     "forward_velocity": ("speed (cm/s)", 100.0, "{:.2f}"),
     "cost_of_transport": ("CoT", 1.0, "{:.2f}"),
     "fell": ("falls (%)", 100.0, "{:.0f}"),
     "collision_events": ("collisions", 1.0, "{:.1f}"),
     "stuck_time": ("stuck (s)", 1.0, "{:.1f}"),
+    "ground_covered": ("ground covered", 1.0, "{:.2f}"),
+    "progress": ("progress", 1.0, "{:.2f}"),
 }
+
+#: The figures :func:`write` draws, by file stem.
+FIGURES = ("learning_curves", "iqm", "iqm_env_steps", "iqm_wall_time", "profiles", "improvement")
+
+#: What every "±" of the tables is over.
+PM = (
+    "± is the std (ddof 1) over training seeds of each job's mean over its held-out episodes; "
+    "for the untrained contenders (marked *) it is the std (ddof 1) over their episodes."
+)
 
 
 def cpu_model() -> str:
@@ -56,7 +72,8 @@ def machine() -> dict[str, Any]:
         "system": platform.system(),
         "python": platform.python_version(),
     }
-    for pkg in ("amos-gym", "numpy", "mujoco", "gymnasium", "stable-baselines3", "torch", "cma"):
+    for pkg in ("amos-gym", "numpy", "mujoco", "gymnasium", "stable-baselines3", "torch", "cma",
+                "rliable"):  # fmt: skip
         try:
             out[pkg] = metadata.version(pkg)
         except metadata.PackageNotFoundError:
@@ -77,252 +94,455 @@ def log_start(out: str | Path, command: str | None) -> None:
     write_json(path, starts)
 
 
-# ---------------------------------------------------------------------------- aggregation
-def aggregate(cfg: Mapping[str, Any], recs: list[dict[str, Any]]) -> dict[str, Any]:
-    """``{task: {contender: {condition: {metric: [mean, std]}, "training": ...}}}``."""
-    out: dict[str, Any] = {}
-    for task in cfg["tasks"]:
-        out[task] = {}
-        for cname in cfg["contenders"]:
-            rs = [r for r in recs if r["task"] == task and r["contender"] == cname]
-            if not rs:
-                continue
-            entry: dict[str, Any] = {"seeds": [r["seed"] for r in rs], "conditions": {}}
-            for cond in rs[0]["conditions"]:
-                per = {}
-                for m in suite.METRICS:
-                    if len(rs) == 1 and rs[0]["seed"] is None:  # over episodes
-                        vals = rs[0]["conditions"][cond]["metrics"][m]
-                    else:  # over seeds of the episode means
-                        vals = [float(np.nanmean(r["conditions"][cond]["metrics"][m])) for r in rs]
-                    per[m] = list(suite.summary(vals))
-                entry["conditions"][cond] = per
-            tr = [r["training"] for r in rs]
-            entry["training"] = {
-                "env_steps": list(suite.summary([t["env_steps"] for t in tr])),
-                "wall_time": list(suite.summary([t["wall_time"] for t in tr])),
-            }
-            out[task][cname] = entry
-    return out
+# ---------------------------------------------------------------------------- the folder
+def tag(seed: Any) -> str:
+    return "paper" if seed is None else f"seed{seed}"
+
+
+def train_dir(out: Path, task: str, contender: str, seed: Any) -> Path:
+    return Path(out) / "train" / task / contender / tag(seed)
+
+
+def records(out: str | Path) -> list[dict[str, Any]]:
+    """Every finished job's eval record in ``out`` (``eval/<task>/<contender>/<tag>.json``)."""
+    return [json.loads(p.read_text()) for p in sorted(Path(out).glob("eval/*/*/*.json"))]
+
+
+def expected_jobs(cfg: Mapping[str, Any]) -> list[tuple[str, str, Any]]:
+    """``(task, contender, seed)`` of every job of the config (seed None: untrained)."""
+    return [(t, cname, s) for cname, c in cfg["contenders"].items() for t in c["tasks"]
+            for s in (cfg["train_seeds"] if stats.trains(cfg, cname) else [None])]  # fmt: skip
 
 
 def curves(cfg: Mapping[str, Any], out: Path) -> dict[str, Any]:
-    """Learning curves, ``{task: {contender: [{"seed", "env_steps", "return"}]}}``: evolution's
-    generation best (mean return of the best candidate on its training episodes) and RL's
-    training episode returns."""
-    from amos_gym.bench import agents
-
+    """Learning curves, ``{task: {contender: [{"seed", "env_steps", "return", "wall_time"}]}}``:
+    evolution's generation best (``progress.csv``) and RL's training episode returns
+    (:func:`.agents.learning_curve`)."""
     res: dict[str, Any] = {}
     for task in cfg["tasks"]:
         res[task] = {}
         for cname, c in cfg["contenders"].items():
-            if not KINDS[c["kind"]].trains or task not in c["tasks"]:
+            fam = stats.family(cfg, cname)
+            if fam not in ("evolution", "rl") or task not in c["tasks"]:
                 continue
             runs = []
             for seed in cfg["train_seeds"]:
-                d = suite.Job(task, cname, seed).train_dir(out)
-                if KINDS[c["kind"]].family == "evolution":
+                d = train_dir(out, task, cname, seed)
+                wall: list[float] = []
+                if fam == "evolution":
                     if not (d / "progress.csv").is_file():
                         continue
                     with open(d / "progress.csv") as f:
                         rows = list(csv.DictReader(f))
-                    x = [int(r["env_steps"]) for r in rows]
+                    x = [int(float(r["env_steps"])) for r in rows]
                     y = [float(r["best"]) for r in rows]
+                    wall = [float(r.get("wall_time") or "nan") for r in rows]
                 else:
+                    if not d.is_dir():
+                        continue
+                    from amos_gym.bench import agents
+
                     xs, ys = agents.learning_curve(d)
                     x, y = xs.tolist(), ys.tolist()
                 if x:
-                    runs.append({"seed": seed, "env_steps": x, "return": y})
+                    runs.append({"seed": seed, "env_steps": x, "return": y, "wall_time": wall})
             if runs:
                 res[task][cname] = runs
     return res
 
 
 def training_configs(cfg: Mapping[str, Any], out: Path) -> dict[str, Any]:
-    """What each learner ran with: the RL Zoo section (with the contender's overrides and the
-    budget) per task, and each evolution job's resolved ``amos evolve`` config."""
+    """What each learner ran with: each evolution job's resolved ``amos evolve`` config and,
+    for RL, the RL Zoo section (with the contender's overrides and the budget) where the
+    contender's kind can give it."""
     import yaml
+
+    from amos_gym.bench.contenders import KINDS
 
     res: dict[str, Any] = {}
     for cname, c in cfg["contenders"].items():
-        kind = KINDS[c["kind"]]
-        if not kind.trains:
+        fam = stats.family(cfg, cname)
+        if fam not in ("evolution", "rl"):
             continue
         res[cname] = {}
         for task in c["tasks"]:
-            if kind.family == "evolution":
+            if fam == "evolution":
                 runs = {}
                 for seed in cfg["train_seeds"]:
-                    f = suite.Job(task, cname, seed).train_dir(out) / "config.yaml"
+                    f = train_dir(out, task, cname, seed) / "config.yaml"
                     if f.is_file():
-                        runs[f"seed{seed}"] = yaml.safe_load(f.read_text())
+                        runs[tag(seed)] = yaml.safe_load(f.read_text())
                 res[cname][task] = runs
-            else:
-                # the file's section with the contender's overrides and the budget
+                continue
+            try:
+                from amos_gym.bench import suite
+
+                kind = KINDS[c["kind"]]
                 res[cname][task] = dict(kind.hyperparams(cfg, suite.Job(task, cname, 0)).raw)
+            except Exception as e:  # a report of a partial run still writes
+                res[cname][task] = {"error": f"{type(e).__name__}: {e}"}
     return res
 
 
-# ---------------------------------------------------------------------------- writing
-def _cell(ms: list[float], scale: float, fmt: str) -> str:
-    m, s = ms
-    if not np.isfinite(m):
+# ---------------------------------------------------------------------------- tables
+def _f(v: float, fmt: str = "{:.2f}") -> str:
+    return fmt.format(v) if v is not None and np.isfinite(v) else "-"
+
+
+def _ci(e: Mapping[str, Any] | None, fmt: str = "{:.2f}") -> str:
+    """``IQM [lo, hi]`` (or ``p [lo, hi]``) of an estimate."""
+    if not e:
         return "-"
-    return f"{fmt.format(m * scale)} ± {fmt.format(s * scale)}"
+    v = e.get("iqm", e.get("p"))
+    lo, hi = e["ci"]
+    if e.get("runs", 2) < 2:
+        return f"{_f(v, fmt)} (one run)"
+    return f"{_f(v, fmt)} [{_f(lo, fmt)}, {_f(hi, fmt)}]"
 
 
-def table(cfg: Mapping[str, Any], agg: Mapping[str, Any]) -> str:
-    """The markdown tables: one per task at the nominal condition, then robustness (task
-    return under each condition)."""
-    lines = []
-    for task, entries in agg.items():
-        t = cfg["tasks"][task]
-        kw = ", ".join(f"{k}={v}" for k, v in t["env_kwargs"].items()) or "defaults"
-        lines += [f"### {task}: `{t['env_id']}` ({kw}), {t['seconds']:g} s episodes", ""]
-        head = ["contender", *(h for h, _, _ in COLUMNS.values()), "env steps", "train wall (s)"]
-        lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-        for cname, e in entries.items():
-            nom = e["conditions"]["nominal"]
-            cells = [_cell(nom[m], sc, f) for m, (_, sc, f) in COLUMNS.items()]
-            steps, wall = e["training"]["env_steps"][0], e["training"]["wall_time"][0]
-            lines.append(f"| {cname} | " + " | ".join(cells) + f" | {steps:,.0f} | {wall:,.0f} |")
-        paper = t.get("paper") or {}
-        if "speed" in paper:
-            lines += ["", f"The paper's figure: forward speed {100 * paper['speed']:.1f} cm/s "
-                      "(the real robot)."]  # fmt: skip
+def _pm(e: Mapping[str, Any] | None, scale: float = 1.0, fmt: str = "{:.2f}") -> str:
+    if not e or not np.isfinite(e["mean"]):
+        return "-"
+    if e["std"] is None or not np.isfinite(e["std"]):
+        return _f(e["mean"] * scale, fmt)
+    return f"{_f(e['mean'] * scale, fmt)} ± {_f(e['std'] * scale, fmt)}"
+
+
+def _row_name(cfg: Mapping[str, Any], cname: str) -> str:
+    return cname if stats.trains(cfg, cname) else f"{cname}*"
+
+
+def task_table(cfg: Mapping[str, Any], st: Mapping[str, Any], task: str) -> list[str]:
+    """The nominal table of one task."""
+    t, summ = cfg["tasks"][task], st["summary"].get(task, {})
+    kw = ", ".join(f"{k}={v}" for k, v in t["env_kwargs"].items()) or "defaults"
+    lines = [f"### {task}: `{t['env_id']}` ({kw}), {t['eval_seconds']:g} s episodes"
+             if "eval_seconds" in t else f"### {task}: `{t['env_id']}` ({kw})", ""]  # fmt: skip
+    has = {m for e in summ.values() for m in e["conditions"].get("nominal", {})}
+    cols = {m: c for m, c in COLUMNS.items() if m in has}
+    head = ["contender", "return (± over seeds)", "return (± over episodes)",
+            "score IQM [95 % CI]", *(h for h, _, _ in cols.values()), "env steps / budget",
+            "train wall (s)"]  # fmt: skip
+    lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    per_task = st["per_task"].get("nominal", {}).get(task, {})
+    for cname, e in summ.items():
+        nom = e["conditions"].get("nominal", {})
+        ret = nom.get("episode_return")
+        seeds_col, ep_col = (_pm(ret, 1, "{:.1f}"), "-") if e["over"] == "seeds" else (
+            _f(ret["mean"], "{:.1f}") if ret else "-", _pm(ret, 1, "{:.1f}"))  # fmt: skip
+        cells = [_row_name(cfg, cname), seeds_col, ep_col, _ci(per_task.get(cname))]
+        cells += [_pm(nom.get(m), sc, f) for m, (_, sc, f) in cols.items()]
+        tr = e["training"]
+        budget = cfg["contenders"][cname].get("budgets", {}).get(task) or tr["budget"]["mean"]
+        if stats.trains(cfg, cname):
+            cells += [f"{_f(tr['env_steps']['mean'], '{:,.0f}')} / {_f(budget, '{:,.0f}')}",
+                      _f(tr["wall_time"]["mean"], "{:,.0f}")]  # fmt: skip
+        else:
+            cells += ["0 (untrained)", "0"]
+        lines.append("| " + " | ".join(cells) + " |")
+    paper = t.get("paper") or {}
+    if "speed" in paper:
+        lines += ["", f"The paper's figure: forward speed {100 * paper['speed']:.1f} cm/s "
+                  "(the real robot)."]  # fmt: skip
+    return [*lines, ""]
+
+
+def table(cfg: Mapping[str, Any], st: Mapping[str, Any]) -> str:
+    """The markdown tables: per task at nominal, the IQM per snapshot budget, the IQM and the
+    probability of improvement per condition, and the task return under each condition."""
+    boot = f"stratified-bootstrap CI ({st['reps']} resamples, seed {st['seed']})."
+    lines = [PM, "Score: normalised return, `stand` 0 and `paper` at nominal 1 "
+             "(per task); IQM [95 % CI]: interquartile mean over training seeds with the 95 % "
+             + boot, ""]  # fmt: skip
+    for task in cfg["tasks"]:
+        if st["summary"].get(task):
+            lines += task_table(cfg, st, task)
+    un = st["normalisation"]["unnormalised"]
+    if un:
+        lines += [f"No normalised score on {', '.join(un)}: `stand` or `paper` has no record "
+                  "there (or their returns are equal).", ""]  # fmt: skip
+    snaps = st["snapshots"]
+    budgets = sorted({int(b) for v in snaps.values() for b in v})
+    if budgets:
+        lines += ["### Score IQM [95 % CI] over tasks at each snapshot (env steps of training)",
+                  "", "| contender | " + " | ".join(f"{b:,}" for b in budgets) + " | tasks |",
+                  "|" + "---|" * (len(budgets) + 2)]  # fmt: skip
+        for cname, v in snaps.items():
+            tasks = sorted({t for e in v.values() for t in e["task_names"]})
+            lines.append(f"| {cname} | " + " | ".join(_ci(v.get(str(b))) for b in budgets)
+                         + f" | {', '.join(tasks)} |")  # fmt: skip
         lines.append("")
-    lines += ["### Robustness: task return under each condition (mean ± std)", ""]
-    for task, entries in agg.items():
-        conds = list(next(iter(entries.values()))["conditions"])
-        lines += [f"**{task}**", "", "| contender | " + " | ".join(conds) + " |",
-                  "|" + "---|" * (len(conds) + 1)]  # fmt: skip
-        for cname, e in entries.items():
-            cells = [_cell(e["conditions"][c]["episode_return"], 1.0, "{:.1f}") for c in conds]
-            lines.append(f"| {cname} | " + " | ".join(cells) + " |")
+    conds = list(st["iqm"])
+    if conds:
+        lines += ["### Robustness: score IQM [95 % CI] over tasks under each condition", "",
+                  "| contender | " + " | ".join(conds) + " | tasks |",
+                  "|" + "---|" * (len(conds) + 2)]  # fmt: skip
+        names = list(dict.fromkeys(c for cond in conds for c in st["iqm"][cond]))
+        for cname in names:
+            e0 = next(st["iqm"][c][cname] for c in conds if cname in st["iqm"][c])
+            tasks = ", ".join(e0["task_names"]) + ("" if e0["all_tasks"] else " (not all)")
+            lines.append(f"| {_row_name(cfg, cname)} | "
+                         + " | ".join(_ci(st["iqm"][c].get(cname)) for c in conds)
+                         + f" | {tasks} |")  # fmt: skip
+        lines += [
+            "",
+            "### Probability of improvement over the paper [95 % CI]",
+            "",
+            "| contender | " + " | ".join(conds) + " |",
+            "|" + "---|" * (len(conds) + 1),
+        ]
+        names = list(dict.fromkeys(c for cond in conds for c in st["improvement"][cond]))
+        for cname in names:
+            lines.append(
+                f"| {_row_name(cfg, cname)} | "
+                + " | ".join(_ci(st["improvement"][c].get(cname)) for c in conds)
+                + " |"
+            )
+        lines += ["", "### Robustness: task return under each condition (± as above)", ""]
+    for task in cfg["tasks"]:
+        summ = st["summary"].get(task)
+        if not summ:
+            continue
+        tc = list(next(iter(summ.values()))["conditions"])
+        lines += [f"**{task}**", "", "| contender | " + " | ".join(tc) + " |",
+                  "|" + "---|" * (len(tc) + 1)]  # fmt: skip
+        for cname, e in summ.items():
+            cells = [_pm(e["conditions"].get(c, {}).get("episode_return"), 1, "{:.1f}")
+                     for c in tc]  # fmt: skip
+            lines.append(f"| {_row_name(cfg, cname)} | " + " | ".join(cells) + " |")
         lines.append("")
-    return "\n".join(lines)
+    return "\n".join(lines).rstrip() + "\n"
 
 
+# ---------------------------------------------------------------------------- findings
+def _tasks_phrase(e: Mapping[str, Any]) -> str:
+    return ", ".join(e["task_names"]) + ("" if e.get("all_tasks", True) else
+                                         " (the tasks it runs)")  # fmt: skip
+
+
+def findings(st: Mapping[str, Any]) -> list[str]:
+    """The findings as sentences, each from an interval of ``st``: a difference from the
+    paper's score (1 at nominal; its own score under another condition) or from probability 0.5
+    only where the 95 % CI excludes it, "no difference shown" where it contains it. Untrained
+    contenders (one run) have no interval: their sentences state the score and no comparison."""
+    out = []
+    for cond, per in st["iqm"].items():
+        where = "at nominal" if cond == "nominal" else f"under {cond}"
+        ref = 1.0 if cond == "nominal" else (per.get(stats.UPPER) or {}).get("iqm")
+        for cname, e in per.items():
+            if cname == stats.UPPER:
+                continue
+            v, (lo, hi) = e["iqm"], e["ci"]
+            est = f"IQM {v:.2f} [{lo:.2f}, {hi:.2f}]"
+            if e["runs"] < 2:
+                out.append(f"{cname} (untrained, one run) scores {v:.2f} {where} on "
+                           f"{_tasks_phrase(e)}; no interval (no training seeds).")  # fmt: skip
+                continue
+            if ref is None:
+                continue
+            paper = f"the paper's {ref:.2f}" if cond != "nominal" else "the paper's 1"
+            if lo > ref:
+                out.append(f"{cname}'s {est} is above {paper} {where} on {_tasks_phrase(e)} "
+                           "(95 % CI excludes it).")  # fmt: skip
+            elif hi < ref:
+                out.append(f"{cname}'s {est} is below {paper} {where} on {_tasks_phrase(e)} "
+                           "(95 % CI excludes it).")  # fmt: skip
+            else:
+                out.append(f"{cname}'s {est} {where} on {_tasks_phrase(e)}: no difference from "
+                           f"{paper} shown (95 % CI contains it).")  # fmt: skip
+    runs = {c: e["runs"] for c, e in st["iqm"].get("nominal", {}).items()}
+    for cname, e in st["improvement"].get("nominal", {}).items():
+        if runs.get(cname, 0) < 2:
+            continue
+        p, (lo, hi) = e["p"], e["ci"]
+        est = f"P({cname} > paper) = {p:.2f} [{lo:.2f}, {hi:.2f}] at nominal"
+        if lo > 0.5:
+            out.append(f"{est}: {cname} improves on the paper (95 % CI above 0.5).")
+        elif hi < 0.5:
+            out.append(f"{est}: the paper improves on {cname} (95 % CI below 0.5).")
+        else:
+            out.append(f"{est}: no difference shown (95 % CI contains 0.5).")
+    return out
+
+
+# ---------------------------------------------------------------------------- figures
 def _colours(cfg: Mapping[str, Any]) -> dict[str, Any]:
     import matplotlib.pyplot as plt
 
     return {c: plt.cm.tab10(i % 10) for i, c in enumerate(cfg["contenders"])}
 
 
-def learning_curves_figure(cfg: Mapping[str, Any], agg: Mapping[str, Any],
-                           cur: Mapping[str, Any]):  # fmt: skip
-    """Training return against env steps, one panel per task: evolution's generation best, RL's
-    rolling mean of 10 training episodes (mean over seeds, band: min-max), and the paper's
-    held-out return as a dashed line."""
+def _legend_outside(fig: Any, axes: Any) -> None:
+    """One legend for the figure, to the right of the axes (it hides no data)."""
+    handles, labels = {}, {}
+    for ax in np.ravel(axes):
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            handles.setdefault(lab, h)
+            labels[lab] = lab
+    if handles:
+        fig.legend(list(handles.values()), list(handles), loc="center left",
+                   bbox_to_anchor=(1.0, 0.5), fontsize=8, frameon=False)  # fmt: skip
+
+
+def _panels(n: int, w: float = 4.6, h: float = 3.4) -> tuple[Any, Any]:
     import matplotlib.pyplot as plt
 
-    tasks, colour = list(agg), _colours(cfg)
-    fig, axes = plt.subplots(1, len(tasks), figsize=(5 * len(tasks), 3.6), squeeze=False)
-    for ax, task in zip(axes[0], tasks, strict=True):
+    cols = min(n, 3)
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(w * cols, h * rows), squeeze=False)
+    for ax in axes.ravel()[n:]:
+        ax.set_visible(False)
+    return fig, axes
+
+
+def learning_curves_figure(cfg: Mapping[str, Any], st: Mapping[str, Any],
+                           cur: Mapping[str, Any]) -> Any:  # fmt: skip
+    """Training return against env steps, one panel per task: evolution's generation best (a
+    line per seed, markers at generations), RL's rolling mean of 10 training episodes (a thin
+    line per seed, their mean thick), the untrained contenders' held-out return dashed."""
+    tasks, colour = [t for t in cfg["tasks"] if st["summary"].get(t)], _colours(cfg)
+    fig, axes = _panels(max(len(tasks), 1))
+    for ax, task in zip(axes.ravel(), tasks, strict=False):
         for cname, runs in cur.get(task, {}).items():
-            grid = np.linspace(0, max(r["env_steps"][-1] for r in runs), 60)
-            ys = []
-            for r in runs:
-                x, y = np.asarray(r["env_steps"]), np.asarray(r["return"])
-                if KINDS[cfg["contenders"][cname]["kind"]].family != "evolution" and len(y) > 10:
-                    y = np.convolve(y, np.ones(10) / 10, mode="valid")  # rolling mean
-                    x = x[9:]
+            evo = stats.family(cfg, cname) == "evolution"
+            ys, end = [], max(r["env_steps"][-1] for r in runs)
+            grid = np.linspace(0, end, 80)
+            for k, r in enumerate(runs):
+                x, y = np.asarray(r["env_steps"], float), np.asarray(r["return"], float)
+                if not evo and len(y) > 10:
+                    y, x = np.convolve(y, np.ones(10) / 10, mode="valid"), x[9:]
+                label = (f"{cname} (per seed)" if evo else None) if k == 0 else None
+                ax.plot(x, y, "-o" if evo else "-", ms=2, lw=1.0 if evo else 0.8,
+                        alpha=0.7 if evo else 0.35, color=colour[cname], label=label)  # fmt: skip
                 ys.append(np.interp(grid, x, y, left=np.nan, right=np.nan))
-            ys = np.array(ys)
-            with warnings.catch_warnings():  # grid points before a seed's first episode: NaN
-                warnings.simplefilter("ignore", RuntimeWarning)
-                m, lo, hi = np.nanmean(ys, 0), np.nanmin(ys, 0), np.nanmax(ys, 0)
-            evo = KINDS[cfg["contenders"][cname]["kind"]].family == "evolution"
-            if evo:  # one point per generation: mark them (a short run has one or two)
-                px = np.concatenate([r["env_steps"] for r in runs])
-                py = np.concatenate([r["return"] for r in runs])
-                ax.plot(px, py, "o", ms=2.5, color=colour[cname], alpha=0.5)
-            ax.plot(grid, m, color=colour[cname], label=cname)
-            if len(ys) > 1:
-                ax.fill_between(grid, lo, hi, color=colour[cname], alpha=0.15, lw=0)
-        for cname, e in agg[task].items():
-            if not KINDS[cfg["contenders"][cname]["kind"]].trains:
-                ax.axhline(e["conditions"]["nominal"]["episode_return"][0], color=colour[cname],
-                           ls="--", lw=1, label=f"{cname} (held-out)")  # fmt: skip
+            if not evo:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", RuntimeWarning)
+                    ax.plot(grid, np.nanmean(ys, 0), color=colour[cname], lw=2,
+                            label=f"{cname} (mean of seeds)")  # fmt: skip
+        for cname, e in st["summary"][task].items():
+            if e["over"] == "episodes" and "nominal" in e["conditions"]:
+                ax.axhline(e["conditions"]["nominal"]["episode_return"]["mean"], ls="--", lw=1,
+                           color=colour[cname], label=f"{cname} (held-out)")  # fmt: skip
         ax.set(title=task, xlabel="env steps", ylabel="training episode return")
-        ax.legend(fontsize=7)
+    _legend_outside(fig, axes)
     fig.suptitle("Learning curves (evolution: generation best; RL: rolling mean of 10 episodes)")
     fig.tight_layout()
     return fig
 
 
-def speed_figure(cfg: Mapping[str, Any], agg: Mapping[str, Any]):
-    """Forward speed on the held-out episodes (nominal), per contender and task; the paper's
-    figure where it has one."""
-    import matplotlib.pyplot as plt
-
-    tasks, names, colour = list(agg), list(cfg["contenders"]), _colours(cfg)
-    fig, ax = plt.subplots(figsize=(1.2 * len(names) * len(tasks) / 2 + 3, 3.6))
-    width = 0.8 / len(names)
-    for i, cname in enumerate(names):
-        xs, ms, ss = [], [], []
-        for k, task in enumerate(tasks):
-            if cname in agg[task]:
-                v = agg[task][cname]["conditions"]["nominal"]["forward_velocity"]
-                xs.append(k + i * width)
-                ms.append(100 * v[0])
-                ss.append(100 * v[1])
-        ax.bar(xs, ms, width, yerr=ss, color=colour[cname], label=cname, capsize=2)
-    for k, task in enumerate(tasks):
-        sp = (cfg["tasks"][task].get("paper") or {}).get("speed")
-        if sp:
-            ax.hlines(100 * sp, k - 0.1, k + 0.9, colors="k", linestyles=":",
-                      label="paper (real robot)")  # fmt: skip
-    ax.set_xticks(np.arange(len(tasks)) + 0.4 - width / 2, tasks)
-    ax.set(ylabel="forward speed (cm/s)", title="Speed on held-out episodes (nominal)")
-    ax.legend(fontsize=7, ncol=2)
+def iqm_over_figure(cfg: Mapping[str, Any], st: Mapping[str, Any],
+                    x: str = "env_steps") -> Any:  # fmt: skip
+    """Per task, each trained contender's score IQM over seeds with its 95 % CI band at its
+    snapshots, against env steps (``x="env_steps"``) or training wall seconds
+    (``"wall_time"``); the paper at 1 and standing at 0 dashed."""
+    tasks = list(st["per_task_snapshots"]) or list(cfg["tasks"])
+    colour = _colours(cfg)
+    fig, axes = _panels(max(len(tasks), 1))
+    for ax, task in zip(axes.ravel(), tasks, strict=False):
+        for cname, rows in st["per_task_snapshots"].get(task, {}).items():
+            xs = np.array([r[x] for r in rows], float)
+            m = np.array([r["iqm"] for r in rows])
+            lo, hi = np.array([r["ci"] for r in rows]).T
+            ax.plot(xs, m, "-o", ms=3, color=colour[cname], label=cname)
+            ax.fill_between(xs, lo, hi, color=colour[cname], alpha=0.2, lw=0)
+        ax.axhline(1, color="k", ls="--", lw=0.8, label="paper (nominal) = 1")
+        ax.axhline(0, color="0.5", ls=":", lw=0.8, label="stand = 0")
+        ax.set(title=task, ylabel="normalised score IQM (95 % CI)",
+               xlabel="env steps" if x == "env_steps" else "training wall time (s)")  # fmt: skip
+    _legend_outside(fig, axes)
+    fig.suptitle("Score IQM over training seeds at the snapshots (band: 95 % bootstrap CI)")
     fig.tight_layout()
     return fig
 
 
-def robustness_figure(cfg: Mapping[str, Any], agg: Mapping[str, Any]):
-    """Task return under each condition (one argument changed at a time), per task."""
-    import matplotlib.pyplot as plt
+def _intervals(ax: Any, names: Sequence[str], est: Mapping[str, Any], colour: Any,
+               key: str = "iqm") -> None:  # fmt: skip
+    for i, c in enumerate(names):
+        e = est[c]
+        lo, hi = e["ci"]
+        ax.plot([lo, hi], [i, i], lw=6, alpha=0.5, color=colour[c], solid_capstyle="butt")
+        ax.plot([e[key]], [i], "|", ms=12, color="k")
+    ax.set_yticks(range(len(names)), names)
+    ax.set_ylim(-0.6, len(names) - 0.4)
 
-    tasks, colour = list(agg), _colours(cfg)
-    fig, axes = plt.subplots(1, len(tasks), figsize=(5 * len(tasks), 3.8), squeeze=False)
-    for ax, task in zip(axes[0], tasks, strict=True):
-        conds = list(next(iter(agg[task].values()))["conditions"])
-        n = len(agg[task])
-        for i, (cname, e) in enumerate(agg[task].items()):
-            m = [e["conditions"][c]["episode_return"][0] for c in conds]
-            s = [e["conditions"][c]["episode_return"][1] for c in conds]
-            x = np.arange(len(conds)) + 0.6 * (i - (n - 1) / 2) / max(n, 1)
-            ax.errorbar(x, m, yerr=s, color=colour[cname], marker="o", ms=3, ls="none",
-                        capsize=2, label=cname)  # fmt: skip
-        for k in range(1, len(conds)):
-            ax.axvline(k - 0.5, color="0.9", lw=0.8, zorder=0)
-        ax.set_xticks(range(len(conds)), conds, rotation=60, ha="right", fontsize=7)
-        ax.set(title=task, ylabel="task return (held-out)")
-        ax.legend(fontsize=7)
-    fig.suptitle("Robustness: one condition changed at a time from the task's nominal")
+
+def iqm_figure(cfg: Mapping[str, Any], st: Mapping[str, Any]) -> Any:
+    """Score IQM over tasks with its 95 % CI per contender, a panel per condition."""
+    conds, colour = list(st["iqm"]), _colours(cfg)
+    fig, axes = _panels(max(len(conds), 1), 4.0, 0.4 * len(cfg["contenders"]) + 1.2)
+    for ax, cond in zip(axes.ravel(), conds, strict=False):
+        names = list(st["iqm"][cond])
+        _intervals(ax, names, st["iqm"][cond], colour)
+        ax.axvline(1, color="k", ls="--", lw=0.8)
+        ax.set(title=cond, xlabel="normalised score IQM")
+    fig.suptitle("IQM of the normalised score (bar: 95 % CI; dashed: the paper at nominal)")
     fig.tight_layout()
     return fig
 
 
-def plots(cfg: Mapping[str, Any], agg: Mapping[str, Any], cur: Mapping[str, Any], out: Path):
-    """``learning_curves.png``, ``speed.png`` and ``robustness.png`` in ``out``."""
+def profiles_figure(cfg: Mapping[str, Any], st: Mapping[str, Any]) -> Any:
+    """Performance profiles (score distributions) at nominal with their 95 % CI bands."""
+    import matplotlib.pyplot as plt
+
+    colour = _colours(cfg)
+    fig, ax = plt.subplots(figsize=(6, 3.8))
+    prof = st.get("profiles") or {}
+    tau = np.asarray(prof.get("tau", []))
+    for cname, p in (prof.get("contenders") or {}).items():
+        ax.plot(tau, p["profile"], color=colour[cname], label=cname)
+        ax.fill_between(tau, p["ci"][0], p["ci"][1], color=colour[cname], alpha=0.2, lw=0)
+    ax.axvline(1, color="k", ls="--", lw=0.8, label="paper (nominal) = 1")
+    ax.set(xlabel="normalised score τ", ylabel="fraction of runs with score > τ",
+           title="Performance profiles at nominal (band: 95 % CI)")  # fmt: skip
+    _legend_outside(fig, ax)
+    fig.tight_layout()
+    return fig
+
+
+def improvement_figure(cfg: Mapping[str, Any], st: Mapping[str, Any]) -> Any:
+    """P(contender > paper) with its 95 % CI, a panel per condition."""
+    conds = [c for c in st["improvement"] if st["improvement"][c]] or ["nominal"]
+    colour = _colours(cfg)
+    fig, axes = _panels(len(conds), 4.0, 0.4 * len(cfg["contenders"]) + 1.2)
+    for ax, cond in zip(axes.ravel(), conds, strict=False):
+        est = st["improvement"].get(cond, {})
+        _intervals(ax, list(est), est, colour, key="p")
+        ax.axvline(0.5, color="k", ls="--", lw=0.8)
+        ax.set(title=cond, xlabel="P(contender > paper)", xlim=(-0.02, 1.02))
+    fig.suptitle("Probability of improvement over the paper (bar: 95 % CI)")
+    fig.tight_layout()
+    return fig
+
+
+def figures(cfg: Mapping[str, Any], st: Mapping[str, Any], cur: Mapping[str, Any]) -> dict:
+    """Every figure of :data:`FIGURES`, by name."""
+    return {
+        "learning_curves": learning_curves_figure(cfg, st, cur),
+        "iqm": iqm_figure(cfg, st),
+        "iqm_env_steps": iqm_over_figure(cfg, st, "env_steps"),
+        "iqm_wall_time": iqm_over_figure(cfg, st, "wall_time"),
+        "profiles": profiles_figure(cfg, st),
+        "improvement": improvement_figure(cfg, st),
+    }
+
+
+def plots(cfg: Mapping[str, Any], st: Mapping[str, Any], cur: Mapping[str, Any],
+          out: Path) -> None:  # fmt: skip
+    """The figures as ``<name>.png`` in ``out``."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    for name, fig in (
-        ("learning_curves", learning_curves_figure(cfg, agg, cur)),
-        ("speed", speed_figure(cfg, agg)),
-        ("robustness", robustness_figure(cfg, agg)),
-    ):
+    for name, fig in figures(cfg, st, cur).items():
         buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=90)
+        fig.savefig(buf, format="png", dpi=90, bbox_inches="tight")
         plt.close(fig)
         atomic_write(out / f"{name}.png", buf.getvalue())
 
 
+# ---------------------------------------------------------------------------- entry points
 def load(out: str | Path) -> dict[str, Any]:
     """A results folder's ``results.json`` (written by :func:`write`)."""
     path = Path(out) / "results.json"
@@ -334,23 +554,41 @@ def load(out: str | Path) -> dict[str, Any]:
     return data
 
 
-def write(cfg: Mapping[str, Any], out: str | Path, command: str | None = None) -> dict[str, Any]:
-    """Write the results folder's report files from the finished jobs in ``out``."""
+def header(res: Mapping[str, Any]) -> list[str]:
+    """The first lines of ``table.md``: command, code, machine, what is missing."""
+    cfg = res["config"]
+    md = [f"# Benchmark `{cfg['name']}` (profile {cfg.get('profile')})", ""]
+    if res["command"]:
+        md += [f"Command: `{res['command']}`", ""]
+    mc = res["machine"]
+    md += [f"Machine: {mc['cpu']}, {mc['cores']} cores; code {res['code_version']}; "
+           f"{cfg['evaluation']['episodes']} held-out episodes per job; training seeds "
+           f"{cfg['train_seeds']}.", ""]  # fmt: skip
+    if res["missing_jobs"]:
+        md += [f"**Incomplete**: {len(res['missing_jobs'])} jobs not finished: "
+               + ", ".join(res["missing_jobs"]), ""]  # fmt: skip
+    return md
+
+
+def write(cfg: Mapping[str, Any], out: str | Path, command: str | None = None,
+          reps: int = 2000, seed: int = 0) -> dict[str, Any]:  # fmt: skip
+    """Write the results folder's report files from the finished jobs in ``out``; ``reps``
+    and ``seed``: the bootstrap's (:mod:`.stats`)."""
     out = Path(out)
-    recs = suite.records(out)
+    recs = records(out)
     if not recs:
         raise FileNotFoundError(f"{out} holds no finished job (eval/)")
-    agg = aggregate(cfg, recs)
+    st = stats.compute(cfg, recs, reps=reps, seed=seed)
     cur = curves(cfg, out)
     done = {(r["task"], r["contender"], r["seed"]) for r in recs}
-    missing = [j for j in suite.jobs(dict(cfg)) if (j.task, j.contender, j.seed) not in done]
+    missing = [j for j in expected_jobs(cfg) if j not in done]
     starts_file = out / "starts.json"
     starts = json.loads(starts_file.read_text()) if starts_file.is_file() else []
     results = {
         "format": "amos-gym/bench",
-        "format_version": 1,
+        "format_version": FORMAT_VERSION,
         "name": cfg["name"],
-        "profile": cfg["profile"],
+        "profile": cfg.get("profile"),
         "command": starts[0]["command"] if starts else command,
         # the code of the run's first start (and of any resume), else of this report
         "code_version": starts[0]["code_version"] if starts else code_version(),
@@ -358,25 +596,20 @@ def write(cfg: Mapping[str, Any], out: str | Path, command: str | None = None) -
         "machine": machine(),
         "config": dict(cfg),
         "training_configs": training_configs(cfg, out),
-        "budget": cfg["budget"],
         "complete": not missing,
-        "missing_jobs": [f"{j.task}/{j.contender}/{j.tag}" for j in missing],
-        "results": agg,
+        "missing_jobs": [f"{t}/{c}/{tag(s)}" for t, c, s in missing],
+        "wall_time": {
+            "training": float(sum((r.get("training") or {}).get("wall_time") or 0 for r in recs)),
+            "evaluation": float(sum(r.get("eval_wall_time") or 0 for r in recs)),
+        },
+        "statistics": st,
+        "findings": findings(st),
         "curves": cur,
         "jobs": recs,
     }
     write_json(out / "results.json", results, indent=None)  # compact: every episode is in it
-    md = [f"# Benchmark `{cfg['name']}` (profile {cfg['profile']})", ""]
-    if results["command"]:
-        md += [f"Command: `{results['command']}`", ""]
-    mc = results["machine"]
-    md += [f"Machine: {mc['cpu']}, {mc['cores']} cores; code {results['code_version']}. Budget "
-           f"{cfg['budget']:,} env steps per training run; {cfg['evaluation']['episodes']} "
-           f"held-out episodes per job; training seeds {cfg['train_seeds']}.", ""]  # fmt: skip
-    if missing:
-        md += [f"**Incomplete**: {len(missing)} jobs not finished: "
-               + ", ".join(results["missing_jobs"]), ""]  # fmt: skip
-    md.append(table(cfg, agg))
+    md = [*header(results), table(cfg, st), "## Findings", ""]
+    md += [f"- {s}" for s in results["findings"]]
     atomic_write(out / "table.md", "\n".join(md) + "\n")
-    plots(cfg, agg, cur, out)
+    plots(cfg, st, cur, out)
     return results
