@@ -13,8 +13,8 @@
   (:func:`rliable.library.get_interval_estimates`, resampling runs within each task), per
   condition, per snapshot budget and per task; **performance profiles** (score distributions,
   the fraction of runs and tasks above each threshold) with CIs; the **probability of
-  improvement** over the paper. Every bootstrap draws from ``numpy.random.RandomState(seed)``
-  afresh, so the same records give the same intervals.
+  improvement** over the paper. Every bootstrap draws from numpy's global generator, seeded
+  with ``seed`` afresh (and restored after): the same records give the same intervals.
 - **Probability of improvement over the paper**: the paper's controller is deterministic and
   untrained, so it is one run per task whose score is 1 at nominal (its normalised score
   elsewhere). rliable's :func:`~rliable.metrics.probability_of_improvement` with that (1, tasks)
@@ -202,6 +202,18 @@ def bootstrap(data: np.ndarray | list[np.ndarray], func: Callable[..., np.ndarra
     ``ci[0]`` the lower bounds, ``ci[1]`` the upper ones; a fixed ``seed``."""
     from rliable import library
 
+    # rliable 1.2 draws its resamples from numpy's global generator (``np.random.choice`` in
+    # ``StratifiedBootstrap.update_indices``), whatever ``random_state`` says: seed that one
+    # here and put it back after.
+    state = np.random.get_state()  # noqa: NPY002  (rliable reads the legacy global one)
+    np.random.seed(seed)  # noqa: NPY002
+    try:
+        return _bootstrap(library, data, func, reps, seed)
+    finally:
+        np.random.set_state(state)  # noqa: NPY002
+
+
+def _bootstrap(library: Any, data: Any, func: Any, reps: int, seed: int) -> Any:
     with warnings.catch_warnings():  # arch: random_state is deprecated (still what rliable passes)
         warnings.simplefilter("ignore", FutureWarning)
         warnings.simplefilter("ignore", RuntimeWarning)

@@ -123,3 +123,71 @@ def _train_dir(out: Path, task: str, cname: str, seed: int, kind: str, final: fl
 def folder(tmp_path: Path) -> tuple[dict[str, Any], Path]:
     out = tmp_path / "out"
     return write_synthetic(out), out
+
+
+def test_report_writes_tables_statistics_and_figures(folder) -> None:
+    from amos_gym.bench import report
+
+    cfg, out = folder
+    res = report.write(cfg, out, "cmd", reps=200)
+    assert res["complete"] and res["format_version"] == report.FORMAT_VERSION
+    for name in report.FIGURES:
+        assert (out / f"{name}.png").stat().st_size > 1000, name
+    st = json.loads((out / "results.json").read_text())["statistics"]
+    assert set(st["iqm"]) == {"nominal", "randomized"}
+    assert st["iqm"]["nominal"]["paper"]["iqm"] == pytest.approx(1.0)
+    assert st["iqm"]["nominal"]["stand"]["iqm"] == pytest.approx(0.0)
+    for c in ("cmaes", "ppo"):
+        e = st["iqm"]["nominal"][c]
+        assert e["runs"] == 5 and e["ci"][0] <= e["iqm"] <= e["ci"][1]
+        assert set(st["snapshots"][c]) == {str(b) for b in SNAPSHOTS}
+        assert [r["budget"] for r in st["per_task_snapshots"]["wd06_walk"][c]] == SNAPSHOTS
+    assert st["improvement"]["nominal"]["cmaes"]["p"] == 1.0
+    assert len(st["profiles"]["contenders"]["ppo"]["profile"]) == len(st["profiles"]["tau"])
+    text = (out / "table.md").read_text()
+    for s in ("| paper* |", "return (± over seeds)", "return (± over episodes)",
+              "score IQM [95 % CI]", "297,750 / 300,000", "### Robustness", "ddof 1",
+              "### Score IQM [95 % CI] over tasks at each snapshot",
+              "### Probability of improvement over the paper"):  # fmt: skip
+        assert s in text, s
+    assert "cmaes's IQM" in text and "is above the paper's 1 at nominal" in text
+    assert "ppo's IQM" in text and "is below the paper's 1 at nominal" in text
+
+
+def test_report_survives_a_partial_run(folder) -> None:
+    from amos_gym.bench import report
+
+    cfg, out = folder
+    for f in (out / "eval" / "wd08_walk" / "ppo").glob("*.json"):
+        f.unlink()
+    rec = json.loads((out / "eval" / "wd06_walk" / "cmaes" / "seed0.json").read_text())
+    rec.pop("snapshots")
+    (out / "eval" / "wd06_walk" / "cmaes" / "seed0.json").write_text(json.dumps(rec))
+    res = report.write(cfg, out, reps=50)
+    assert not res["complete"] and "wd08_walk/ppo/seed0" in res["missing_jobs"]
+    ppo = res["statistics"]["iqm"]["nominal"]["ppo"]
+    assert ppo["task_names"] == ["wd06_walk"] and not ppo["all_tasks"]
+    assert "(the tasks it runs)" in " ".join(res["findings"])
+
+
+def _st(cis: dict[str, tuple[float, float, float]]) -> dict[str, Any]:
+    iqm = {c: {"iqm": v, "ci": [lo, hi], "runs": 5, "task_names": ["t"], "all_tasks": True}
+           for c, (v, lo, hi) in cis.items()}  # fmt: skip
+    return {"iqm": {"nominal": iqm}, "improvement": {"nominal": {}}}
+
+
+def test_findings_state_a_difference_only_where_the_ci_excludes_it() -> None:
+    from amos_gym.bench import report
+
+    out = report.findings(_st({"a": (0.42, 0.31, 0.55), "b": (1.1, 0.9, 1.3),
+                               "c": (1.4, 1.2, 1.6), "d": (0.95, 0.5, 1.0)}))  # fmt: skip
+    assert out[0] == ("a's IQM 0.42 [0.31, 0.55] is below the paper's 1 at nominal on t "
+                      "(95 % CI excludes it).")  # fmt: skip
+    assert "no difference from the paper's 1 shown" in out[1] and "above" not in out[1]
+    assert "is above the paper's 1" in out[2]
+    assert "no difference" in out[3]  # the CI reaches 1
+    st = _st({"a": (0.42, 0.31, 0.55)})
+    st["improvement"]["nominal"] = {"a": {"p": 0.6, "ci": [0.4, 0.8]}}
+    assert report.findings(st)[-1].endswith("no difference shown (95 % CI contains 0.5).")
+    st["improvement"]["nominal"] = {"a": {"p": 0.9, "ci": [0.7, 1.0]}}
+    assert "a improves on the paper" in report.findings(st)[-1]
