@@ -1,0 +1,254 @@
+"""``docs/benchmark.md`` from a results folder: ``python -m amos_gym.bench.doc RESULTS_DIR --out
+docs/benchmark.md``.
+
+Every number of the page comes from the folder's ``results.json`` (written by
+:func:`.report.write`): the run (command, code version, machine, wall time), the protocol
+rendered from the resolved config, the tables and findings of :mod:`.report`, the figures of
+the folder, and the observations each contender reads (built from the envs and the paper's
+policy classes). The prose between them states the design and no number.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from amos_gym.bench import report, stats
+
+INTRO = """\
+How good is the paper's controller, and can learning beat it? Every contender runs on the same
+tasks, is evaluated by the same code (`amos_gym.rollout.evaluate` / `evaluate_policy`) on the
+same held-out seeds and arenas, deterministically (SB3 agents with their mean action), and every
+learner of a task gets the same budget of environment steps, for evolution and RL alike."""
+
+DESIGN = """\
+- The config is validated before anything runs (`amos_gym.bench.config.BenchConfig`, whose
+  `model_json_schema()` is its schema): a misspelt key or env argument is an error that names
+  its dotted path and the valid keys. A stopped run continues with `amos bench --resume DIR`,
+  the command that Ctrl-C prints.
+- Evolution (`cmaes`, `ens3`) runs through `evolve.api.evolve` (what `amos evolve` runs) and
+  maximises the task return over its training episodes, as RL does; its runs fit whole
+  generations in the budget, each generation ending with its best candidate on a held-out
+  seed of its own. CMA-ES starts from the paper's values; ENS3 grows and prunes the network's
+  structure.
+- The learners (`ppo`, `sac`, `residual`) are SB3 `MlpPolicy` agents with hyperparameters in the
+  RL Zoo's format (`configs/rl/`; `rl_zoo3` reads the same files), trained on the batched vector
+  env (`amos_gym.envs.sb3.make_sb3_vec_env`, SB3's `VecMonitor` for the learning curves,
+  `VecNormalize` where the file asks). The residual learner acts on top of the paper's
+  controller: the action is the controller's output plus a learned, bounded correction
+  (`amos_gym.bench.residual`). An override of `n_envs` rescales the file
+  (`zoo.scale_to_envs`); the budget stays in env steps (transitions).
+- Training never sees the evaluation seeds or arenas: RL trains on env seeds drawn from its
+  training seed, evolution on episode seeds drawn from its training seed, and the obstacle
+  arenas of the evaluation are held out.
+- Robustness: every contender is evaluated again under each condition, one env argument
+  changed at a time from the task's nominal value (what it was trained on).
+- Metrics (`amos_gym.rollout.metrics`): task return (the env's reward summed over the
+  episode), mean forward speed, cost of transport (positive work over m g distance), falls (the
+  UD reading past its threshold), collision events (contacts with an obstacle that start), stuck
+  time (seconds inside a sliding window in which the trunk stays within a small radius), ground
+  covered, progress (rough terrain), and the environment steps and wall time of training.
+- Statistics (`amos_gym.bench.stats`, after Agarwal et al. 2021, with `rliable`): scores
+  normalised per task so that standing still (`stand`) scores 0 and the paper's controller at
+  nominal 1; the interquartile mean over training seeds and tasks with 95 % stratified-bootstrap
+  confidence intervals, performance profiles and the probability of improvement over the paper.
+  A finding is stated only where its interval shows it."""
+
+
+def _kv(d: Mapping[str, Any] | None) -> str:
+    return ", ".join(f"{k}={v}" for k, v in (d or {}).items()) or "defaults"
+
+
+def _table(head: Sequence[str], rows: Sequence[Sequence[Any]]) -> list[str]:
+    out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    return out + ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+
+
+def update_ratio(section: Mapping[str, Any]) -> str:
+    """Gradient steps per env step (transition) of an SB3 off-policy section: ``gradient_steps``
+    per ``train_freq`` steps of each of the ``n_envs`` envs."""
+    freq = section.get("train_freq", 1)
+    if isinstance(freq, list | tuple):
+        if len(freq) > 1 and str(freq[1]) != "step":
+            return f"train_freq {freq}"
+        freq = freq[0]
+    n_envs = int(section.get("n_envs", 1))
+    grad = section.get("gradient_steps", 1)
+    if int(grad) == -1:
+        return "1 (gradient_steps -1: as many as env steps collected)"
+    return f"{int(grad) / (int(freq) * n_envs):g} ({grad} per {freq} steps x {n_envs} envs)"
+
+
+def run_section(res: Mapping[str, Any], results_dir: str, command: str) -> list[str]:
+    mc, st = res["machine"], res["statistics"]
+    pkgs = ("numpy", "mujoco", "gymnasium", "torch", "stable-baselines3", "rliable")
+    libs = ", ".join(f"{k} {mc[k]}" for k in pkgs if k in mc)
+    starts = res.get("starts") or []
+    wall = res.get("wall_time") or {}
+    lines = [
+        f"Generated by `{command}` from the results folder `{results_dir}`; do not edit by hand.",
+        "",
+        f"- **Run**: `{res['command']}`" + (f", started {starts[0]['time']}" if starts else "")
+        + (f", resumed {len(starts) - 1} times" if len(starts) > 1 else "") + ".",
+        f"- **Code**: {res['code_version']} (the commit the run started from; `starts.json`).",
+        f"- **Machine**: {mc['cpu']}, {mc['cores']} cores, Python {mc['python']}; {libs}.",
+        f"- **Wall time**: {wall.get('training', 0):,.0f} s of training and "
+        f"{wall.get('evaluation', 0):,.0f} s of evaluation, summed over the jobs.",
+        f"- **Complete**: {'yes' if res['complete'] else 'no'}"
+        + ("" if res["complete"] else f" ({len(res['missing_jobs'])} jobs missing: "
+           + ", ".join(res["missing_jobs"]) + ")") + ".",
+        f"- **Statistics**: 95 % CIs from {st['reps']} bootstrap resamples (seed {st['seed']}).",
+    ]  # fmt: skip
+    return lines
+
+
+def protocol(res: Mapping[str, Any]) -> list[str]:
+    """The protocol rendered from the resolved config."""
+    cfg = res["config"]
+    lines = ["## Protocol", "", DESIGN, "", "### Tasks", ""]
+    lines += _table(["task", "env", "env arguments", "training episode (s)",
+                     "evaluation episode (s)", "the paper's controller"],
+                    [[t, f"`{v['env_id']}`", _kv(v.get("env_kwargs")), f"{v['seconds']:g}",
+                      f"{v.get('eval_seconds', v['seconds']):g}", v["controller"]]
+                     for t, v in cfg["tasks"].items()])  # fmt: skip
+    lines += ["", "### Contenders and budgets (env steps per training run)", ""]
+    rows = []
+    for name, c in cfg["contenders"].items():
+        fam = stats.family(cfg, name)
+        budgets = ", ".join(f"{t}: {b:,}" for t, b in (c.get("budgets") or {}).items())
+        extra = {k: v for k, v in c.items() if k in ("popsize", "sigma0", "preset", "hyperparams",
+                                                      "override") and v}  # fmt: skip
+        rows.append([f"`{name}`", c["kind"], fam, ", ".join(c["tasks"]),
+                     budgets if stats.trains(cfg, name) else "untrained", _kv(extra)])  # fmt: skip
+    lines += _table(["contender", "kind", "family", "tasks", "budget", "settings"], rows)
+    ratios = []
+    for name, c in cfg["contenders"].items():
+        if c["kind"] != "sac":
+            continue
+        for task, section in (res.get("training_configs") or {}).get(name, {}).items():
+            if "error" not in section:
+                ratios.append(f"- `{name}` on {task}: {update_ratio(section)} gradient steps "
+                              "per env step.")  # fmt: skip
+    if ratios:
+        lines += ["", "SAC's update ratio (from the RL Zoo section it trained with):", "", *ratios]
+    ev = cfg["evaluation"]
+    lines += ["", "### Seeds and evaluation", "",
+              f"- **Training seeds**: {', '.join(str(s) for s in cfg['train_seeds'])} for every "
+              "trained contender; the untrained ones (`paper`, its variants, `stand`) are one job "
+              "per task.",
+              f"- **Evaluation**: {_kv(ev)}: each job's held-out episodes; a job's value is the "
+              "mean over them.",
+              f"- **Snapshots**: the trained contenders are evaluated at nominal after "
+              f"{', '.join(f'{b:,}' for b in cfg.get('snapshots') or [])} env steps of training "
+              "(where the budget reaches them) and at the end.",
+              f"- **Conditions**: {', '.join(cfg.get('conditions') or {}) or 'nominal only'} "
+              "(besides nominal): " + "; ".join(f"{k}: {_kv(v) if isinstance(v, dict) else v}"
+                                               for k, v in (cfg.get("conditions") or {}).items())
+              + "."]  # fmt: skip
+    norm = res["statistics"]["normalisation"]
+    lines += ["", "### Normalisation", "",
+              f"A job's score on a task is (R - R_{norm['lower']}) / (R_{norm['upper']} - "
+              f"R_{norm['lower']}): R its mean held-out return, R_{norm['lower']} and "
+              f"R_{norm['upper']} the mean returns of `{norm['lower']}` and `{norm['upper']}` at "
+              "nominal, the same for every condition and snapshot:", ""]  # fmt: skip
+    lines += _table(["task", f"R_{norm['lower']}", f"R_{norm['upper']}"],
+                    [[t, f"{v['stand']:.2f}", f"{v['paper']:.2f}"]
+                     for t, v in norm["tasks"].items()])  # fmt: skip
+    if norm["unnormalised"]:
+        lines += ["", f"Not normalised (no record of both): {', '.join(norm['unnormalised'])}."]
+    return lines
+
+
+def reads(cfg: Mapping[str, Any], task: str, groups: Sequence[str]) -> str:
+    """What the paper's hand-set controller reads of the observation on ``task``:
+    :class:`~amos_gym.control.policies.SensorDrivenPolicy` (``controller: sensor``) the ``ir``
+    and ``ud`` groups, :class:`~amos_gym.control.policies.LocomotionPolicy` (a Table 1
+    pattern) nothing; with reflexes both add ``foot_contacts`` (and the backbone the front IR
+    of ``ir``)."""
+    t = cfg["tasks"][task]
+    paper = cfg["contenders"].get(stats.UPPER, {})
+    reflexes = t.get("reflexes", paper.get("reflexes", False))
+    read = ["ir", "ud"] if t["controller"] == "sensor" else []
+    if reflexes:
+        read.append("foot_contacts")
+        if str(reflexes) in ("backbone", "all") and "ir" not in read:
+            read.append("ir (front IR only)")
+    cls = "SensorDrivenPolicy" if t["controller"] == "sensor" else "LocomotionPolicy"
+    what = ", ".join(f"`{g}`" for g in read) or "nothing (its inputs are fixed)"
+    return f"`{cls}` reads {what}"
+
+
+def observations(cfg: Mapping[str, Any]) -> list[str]:
+    """Per task, the observation groups the learners get (the env's ``observation_structure``)
+    and what the hand-set controller reads."""
+    import gymnasium as gym
+
+    import amos_gym  # noqa: F401  (registers the envs)
+
+    lines = ["## Observations side by side", "",
+             "The learners (`ppo`, `sac`, the residual's correction) get the whole observation; "
+             "the hand-set controller reads only the groups below. Evolution keeps the "
+             "controller's inputs: it reads what the paper's controller on that task reads "
+             "(ENS3 runs the sensor-driven network).", ""]  # fmt: skip
+    rows = []
+    for task, t in cfg["tasks"].items():
+        try:
+            env = gym.make(t["env_id"], **dict(t.get("env_kwargs") or {}))
+            struct = env.unwrapped.observation_structure
+            env.close()
+            groups = ", ".join(f"`{k}` ({v.stop - v.start})" for k, v in struct.items())
+        except Exception as e:  # the page still renders; it says why
+            struct, groups = {}, f"(could not build the env: {type(e).__name__})"
+        rows.append([task, groups, reads(cfg, task, list(struct))])
+    return lines + _table(["task", "learners: observation groups (size)",
+                           "the paper's controller"], rows)  # fmt: skip
+
+
+def render(results_dir: str | Path, out: str | Path, command: str | None = None) -> str:
+    """The page for the results folder ``results_dir``, links relative to ``out``."""
+    res = report.load(results_dir)
+    if res.get("format_version", 1) < report.FORMAT_VERSION:
+        raise ValueError(f"{results_dir}: results.json has format_version "
+                         f"{res.get('format_version', 1)}; re-run `amos bench --resume "
+                         f"{results_dir} --report-only` with this code")  # fmt: skip
+    cfg, st = res["config"], res["statistics"]
+    rel = Path(os.path.relpath(Path(results_dir), Path(out).parent)).as_posix()
+    command = command or f"python -m amos_gym.bench.doc {results_dir} --out {out}"
+    title = (
+        "# Benchmark: the paper's hand-set controller against evolution and reinforcement learning"
+    )
+    lines = [title, "", *run_section(res, str(results_dir), command), "", INTRO, ""]
+    lines += protocol(res)
+    lines += ["", "## Results", "", report.table(cfg, st).rstrip(), "", "## Findings", ""]
+    lines += [f"- {s}" for s in res.get("findings") or report.findings(st)]
+    lines += ["", "## Figures", ""]
+    for name in report.FIGURES:
+        if (Path(results_dir) / f"{name}.png").is_file():
+            lines.append(f"![{name.replace('_', ' ')}]({rel}/{name}.png)")
+    lines += ["", *observations(cfg)]
+    return "\n".join(lines).rstrip() + "\n"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m amos_gym.bench.doc", description=__doc__)
+    p.add_argument("results", help="a results folder (with results.json)")
+    p.add_argument("--out", default="docs/benchmark.md", help="the page to write")
+    a = p.parse_args(argv)
+    command = "python -m amos_gym.bench.doc " + " ".join([a.results, "--out", a.out])
+    try:
+        text = render(a.results, a.out, command)
+    except (FileNotFoundError, ValueError) as e:
+        print(f"amos_gym.bench.doc: error: {e}", file=sys.stderr)
+        return 2
+    Path(a.out).parent.mkdir(parents=True, exist_ok=True)
+    Path(a.out).write_text(text)
+    print(f"{a.out}: from {a.results}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
