@@ -8,7 +8,10 @@ reinforcement learning, on the same tasks, held-out seeds and evaluation code.
 - :mod:`.agents`: resumable SB3 training and trained agents as batched policies;
 - :mod:`.conditions`: the robustness grid (noise, latency, friction, trunk mass);
 - :mod:`.suite`: the jobs (train, then evaluate through :mod:`amos_gym.rollout`);
-- :mod:`.report`: the results folder (table, plots, JSON).
+- :mod:`.stats`: normalised scores, IQM with bootstrap CIs, profiles and the probability of
+  improvement (``rliable``);
+- :mod:`.report`: the results folder (tables, findings, figures, JSON);
+- :mod:`.doc`: ``docs/benchmark.md`` from a results folder.
 
 Layers: the benchmark sits above evolution. :mod:`.suite` trains the evolution contenders
 through :func:`evolve.api.evolve` (a validated :mod:`evolve.config` object in, an

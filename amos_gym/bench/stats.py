@@ -188,11 +188,20 @@ def scores(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]],
 
 
 # ---------------------------------------------------------------------------- estimates
+def _rliable() -> tuple[Any, Any]:
+    """``(rliable.library, rliable.metrics)``, or an error that says how to install them."""
+    try:
+        from rliable import library, metrics
+    except ImportError as e:
+        raise ImportError(f"the benchmark statistics need rliable ({e}): pip install "
+                          "'amos-gym[rl]'") from e  # fmt: skip
+    return library, metrics
+
+
 def iqm(values: np.ndarray) -> float:
     """The interquartile mean (25 % trimmed mean) of every run and task
     (:func:`rliable.metrics.aggregate_iqm`)."""
-    from rliable import metrics
-
+    _, metrics = _rliable()
     return float(metrics.aggregate_iqm(np.asarray(values, dtype=float)))
 
 
@@ -200,7 +209,7 @@ def bootstrap(data: np.ndarray | list[np.ndarray], func: Callable[..., np.ndarra
               reps: int = 2000, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
     """``(point, ci)`` of ``func`` by rliable's stratified bootstrap (percentile, 95 %);
     ``ci[0]`` the lower bounds, ``ci[1]`` the upper ones; a fixed ``seed``."""
-    from rliable import library
+    library, _ = _rliable()
 
     # rliable 1.2 draws its resamples from numpy's global generator (``np.random.choice`` in
     # ``StratifiedBootstrap.update_indices``), whatever ``random_state`` says: seed that one
@@ -261,7 +270,7 @@ def profile(values: np.ndarray, tau: Sequence[float] = TAU, reps: int = 2000,
             seed: int = 0) -> dict[str, Any]:  # fmt: skip
     """The score distribution (fraction of runs and tasks scoring above each ``tau``,
     :func:`rliable.library.score_distributions`) with its 95 % CI band."""
-    from rliable import library
+    library, _ = _rliable()
 
     tau = np.asarray(tau, dtype=float)
     values = np.asarray(values, dtype=float)

@@ -11,6 +11,8 @@ from typing import Any
 import numpy as np
 import pytest
 
+pytest.importorskip("rliable", reason="the benchmark statistics need amos-gym[rl]")
+
 METRICS = ("episode_return", "forward_velocity", "distance", "cost_of_transport", "fell",
            "collision_events", "stuck_time", "ground_covered", "duration")  # fmt: skip
 TASKS = {"wd06_walk": ("AmosWD06-v0", 290.0), "wd08_walk": ("AmosWD08-v0", 320.0)}

@@ -7,6 +7,8 @@ import pytest
 
 from amos_gym.bench import stats
 
+pytest.importorskip("rliable", reason="the benchmark statistics need amos-gym[rl]")
+
 
 def test_iqm_of_a_known_array() -> None:
     # sorted: -50, 1, 2, 3, 4, 5, 6, 100; the middle half: 2, 3, 4, 5
