@@ -29,7 +29,7 @@ import numpy as np
 from amos_gym.bench import stats
 from amos_gym.records import atomic_write, code_version, write_json
 
-#: ``results.json``'s format version: 2 adds ``statistics`` and drops ``results``.
+#: ``results.json``'s format version: 2 adds ``statistics`` (``results``: the summary, ddof 1).
 FORMAT_VERSION = 2
 
 #: Table columns: metric -> (heading, scale, format).
@@ -44,13 +44,16 @@ COLUMNS: dict[str, tuple[str, float, str]] = {
 }
 
 #: The figures :func:`write` draws, by file stem.
-FIGURES = ("learning_curves", "iqm", "iqm_env_steps", "iqm_wall_time", "profiles", "improvement")
+FIGURES = ("learning_curves", "iqm", "iqm_env_steps", "iqm_wall_time", "profiles", "improvement",
+           "speed", "robustness")  # fmt: skip
 
-#: What every "±" of the tables is over.
-PM = (
-    "± is the std (ddof 1) over training seeds of each job's mean over its held-out episodes; "
-    "for the untrained contenders (marked *) it is the std (ddof 1) over their episodes."
-)
+
+def pm_note(cfg: Mapping[str, Any]) -> str:
+    """What every "±" of the tables is over."""
+    un = ", ".join(f"`{c}`" for c in cfg["contenders"] if not stats.trains(cfg, c)) or "none"
+    return ("± is the std (ddof 1) over training seeds of each job's mean over its held-out "
+            f"episodes; for the untrained contenders ({un}) it is the std (ddof 1) over their "
+            "episodes.")  # fmt: skip
 
 
 def cpu_model() -> str:
@@ -209,7 +212,7 @@ def _pm(e: Mapping[str, Any] | None, scale: float = 1.0, fmt: str = "{:.2f}") ->
 
 
 def _row_name(cfg: Mapping[str, Any], cname: str) -> str:
-    return cname if stats.trains(cfg, cname) else f"{cname}*"
+    return cname
 
 
 def task_table(cfg: Mapping[str, Any], st: Mapping[str, Any], task: str) -> list[str]:
@@ -251,7 +254,7 @@ def table(cfg: Mapping[str, Any], st: Mapping[str, Any]) -> str:
     """The markdown tables: per task at nominal, the IQM per snapshot budget, the IQM and the
     probability of improvement per condition, and the task return under each condition."""
     boot = f"stratified-bootstrap CI ({st['reps']} resamples, seed {st['seed']})."
-    lines = [PM, "Score: normalised return, `stand` 0 and `paper` at nominal 1 "
+    lines = [pm_note(cfg), "Score: normalised return, `stand` 0 and `paper` at nominal 1 "
              "(per task); IQM [95 % CI]: interquartile mean over training seeds with the 95 % "
              + boot, ""]  # fmt: skip
     for task in cfg["tasks"]:
@@ -515,6 +518,60 @@ def improvement_figure(cfg: Mapping[str, Any], st: Mapping[str, Any]) -> Any:
     return fig
 
 
+def speed_figure(cfg: Mapping[str, Any], st: Mapping[str, Any]) -> Any:
+    """Forward speed on the held-out episodes (nominal), per contender and task, ± as in the
+    tables; the paper's figure (the real robot) where it has one."""
+    import matplotlib.pyplot as plt
+
+    summ, colour = st["summary"], _colours(cfg)
+    tasks, names = [t for t in cfg["tasks"] if summ.get(t)], list(cfg["contenders"])
+    fig, ax = plt.subplots(figsize=(1.2 * len(names) * len(tasks) / 2 + 3, 3.6))
+    width = 0.8 / max(len(names), 1)
+    for i, cname in enumerate(names):
+        xs, ms, ss = [], [], []
+        for k, task in enumerate(tasks):
+            v = summ[task].get(cname, {}).get("conditions", {}).get("nominal", {})
+            if "forward_velocity" in v:
+                xs.append(k + i * width)
+                ms.append(100 * v["forward_velocity"]["mean"])
+                ss.append(100 * np.nan_to_num(v["forward_velocity"]["std"]))
+        ax.bar(xs, ms, width, yerr=ss, color=colour[cname], label=cname, capsize=2)
+    for k, task in enumerate(tasks):
+        sp = (cfg["tasks"][task].get("paper") or {}).get("speed")
+        if sp:
+            ax.hlines(100 * sp, k - 0.1, k + 0.9, colors="k", linestyles=":",
+                      label="paper's figure (real robot)")  # fmt: skip
+    ax.set_xticks(np.arange(len(tasks)) + 0.4 - width / 2, tasks)
+    ax.set(ylabel="forward speed (cm/s)", title="Speed on held-out episodes (nominal)")
+    _legend_outside(fig, ax)
+    fig.tight_layout()
+    return fig
+
+
+def robustness_figure(cfg: Mapping[str, Any], st: Mapping[str, Any]) -> Any:
+    """Task return under each condition (one argument changed at a time), per task; bars: the
+    std of the tables (over seeds, or over episodes for the untrained contenders)."""
+    summ, colour = st["summary"], _colours(cfg)
+    tasks = [t for t in cfg["tasks"] if summ.get(t)]
+    fig, axes = _panels(max(len(tasks), 1), 5.0, 3.8)
+    for ax, task in zip(axes.ravel(), tasks, strict=False):
+        conds = list(next(iter(summ[task].values()))["conditions"])
+        n = len(summ[task])
+        for i, (cname, e) in enumerate(summ[task].items()):
+            r = [e["conditions"].get(c, {}).get("episode_return") for c in conds]
+            m = [v["mean"] if v else np.nan for v in r]
+            s = [np.nan_to_num(v["std"]) if v else 0.0 for v in r]
+            x = np.arange(len(conds)) + 0.6 * (i - (n - 1) / 2) / max(n, 1)
+            ax.errorbar(x, m, yerr=s, color=colour[cname], marker="o", ms=3, ls="none",
+                        capsize=2, label=cname)  # fmt: skip
+        ax.set_xticks(range(len(conds)), conds, rotation=60, ha="right", fontsize=7)
+        ax.set(title=task, ylabel="task return (held-out)")
+    _legend_outside(fig, axes)
+    fig.suptitle("Robustness: one condition changed at a time from the task's nominal")
+    fig.tight_layout()
+    return fig
+
+
 def figures(cfg: Mapping[str, Any], st: Mapping[str, Any], cur: Mapping[str, Any]) -> dict:
     """Every figure of :data:`FIGURES`, by name."""
     return {
@@ -524,6 +581,8 @@ def figures(cfg: Mapping[str, Any], st: Mapping[str, Any], cur: Mapping[str, Any
         "iqm_wall_time": iqm_over_figure(cfg, st, "wall_time"),
         "profiles": profiles_figure(cfg, st),
         "improvement": improvement_figure(cfg, st),
+        "speed": speed_figure(cfg, st),
+        "robustness": robustness_figure(cfg, st),
     }
 
 
@@ -540,6 +599,24 @@ def plots(cfg: Mapping[str, Any], st: Mapping[str, Any], cur: Mapping[str, Any],
         fig.savefig(buf, format="png", dpi=90, bbox_inches="tight")
         plt.close(fig)
         atomic_write(out / f"{name}.png", buf.getvalue())
+
+
+def legacy(st: Mapping[str, Any]) -> dict[str, Any]:
+    """``{task: {contender: {"seeds", "conditions": {cond: {metric: [mean, std]}}, "training":
+    {"env_steps": [mean, std], "wall_time": [mean, std]}}}}``: the summary (std ddof 1, over
+    seeds or, untrained, over episodes) in the shape of ``results.json``'s format 1."""
+    out: dict[str, Any] = {}
+    for task, per in st["summary"].items():
+        out[task] = {}
+        for cname, e in per.items():
+            out[task][cname] = {
+                "seeds": e["seeds"], "over": e["over"],
+                "conditions": {c: {m: [v["mean"], v["std"]] for m, v in ms.items()}
+                               for c, ms in e["conditions"].items()},
+                "training": {k: [e["training"][k]["mean"], e["training"][k]["std"]]
+                             for k in ("env_steps", "wall_time")},
+            }  # fmt: skip
+    return out
 
 
 # ---------------------------------------------------------------------------- entry points
@@ -604,6 +681,7 @@ def write(cfg: Mapping[str, Any], out: str | Path, command: str | None = None,
         },
         "statistics": st,
         "findings": findings(st),
+        "results": legacy(st),  # the summary as format 1 had it (now with ddof 1)
         "curves": cur,
         "jobs": recs,
     }

@@ -11,8 +11,8 @@
   An untrained contender (``paper``, ``stand``) is one run.
 - **IQM** (the 25 % trimmed mean over runs and tasks) with 95 % stratified-bootstrap CIs
   (:func:`rliable.library.get_interval_estimates`, resampling runs within each task), per
-  condition, per snapshot budget and per task; **performance profiles** (score distributions,
-  the fraction of runs and tasks above each threshold) with CIs; the **probability of
+  condition, per snapshot budget and per task (nominal); **performance profiles** (score
+  distributions, the fraction of runs and tasks above each threshold) with CIs; the **probability of
   improvement** over the paper. Every bootstrap draws from numpy's global generator, seeded
   with ``seed`` afresh (and restored after): the same records give the same intervals.
 - **Probability of improvement over the paper**: the paper's controller is deterministic and
@@ -363,12 +363,12 @@ def compute(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]], reps: int
                 y = ref.values[:, [ref.tasks.index(t) for t in shared]]
                 res["improvement"][cond][c] = {**improvement_ci(x, y, reps, seed),
                                                "task_names": shared}  # fmt: skip
-        res["per_task"][cond] = {
-            t: {c: {**iqm_ci(s.values[:, [k]], reps, seed), "seeds": s.seeds}
-                for c, s in sc.items() for k, tt in enumerate(s.tasks) if tt == t}
-            for t in cfg["tasks"]
-        }  # fmt: skip
-        if cond == "nominal":
+        if cond == "nominal":  # per task at nominal only (the task tables): bootstraps cost
+            res["per_task"][cond] = {
+                t: {c: {**iqm_ci(s.values[:, [k]], reps, seed), "seeds": s.seeds}
+                    for c, s in sc.items() for k, tt in enumerate(s.tasks) if tt == t}
+                for t in cfg["tasks"]
+            }  # fmt: skip
             res["profiles"] = {"tau": list(TAU), "condition": cond,
                                "contenders": {c: profile(s.values, TAU, reps, seed)
                                               for c, s in sc.items()}}  # fmt: skip

@@ -147,7 +147,8 @@ def test_report_writes_tables_statistics_and_figures(folder) -> None:
     assert st["improvement"]["nominal"]["cmaes"]["p"] == 1.0
     assert len(st["profiles"]["contenders"]["ppo"]["profile"]) == len(st["profiles"]["tau"])
     text = (out / "table.md").read_text()
-    for s in ("| paper* |", "return (± over seeds)", "return (± over episodes)",
+    for s in ("| paper |", "untrained contenders (`stand`, `paper`)", "return (± over seeds)",
+              "return (± over episodes)",
               "score IQM [95 % CI]", "297,750 / 300,000", "### Robustness", "ddof 1",
               "### Score IQM [95 % CI] over tasks at each snapshot",
               "### Probability of improvement over the paper"):  # fmt: skip
