@@ -1,0 +1,196 @@
+"""report.write on a synthetic results folder: 5 seeds x 2 tasks x (stand, paper, cmaes, ppo),
+with snapshots, learning curves and two conditions."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+pytest.importorskip("rliable", reason="the benchmark statistics need amos-gym[rl]")
+
+METRICS = ("episode_return", "forward_velocity", "distance", "cost_of_transport", "fell",
+           "collision_events", "stuck_time", "ground_covered", "duration")  # fmt: skip
+TASKS = {"wd06_walk": ("AmosWD06-v0", 290.0), "wd08_walk": ("AmosWD08-v0", 320.0)}
+STAND = 180.0
+#: mean return per contender on top of the task's paper return (trained: + seed noise)
+LEVEL = {"cmaes": 50.0, "ppo": -60.0}
+BUDGET = 300_000
+SNAPSHOTS = [100_000, 300_000]
+
+
+def synthetic_config() -> dict[str, Any]:
+    tasks = {t: {"env_id": env, "seconds": 10.0, "eval_seconds": 10.0, "controller": "forward",
+                 "env_kwargs": {}, "paper": {"speed": 0.065}}
+             for t, (env, _) in TASKS.items()}  # fmt: skip
+    every = list(TASKS)
+    return {
+        "name": "synthetic", "profile": "quick", "tasks": tasks,
+        "contenders": {
+            "stand": {"kind": "stand", "tasks": every, "budgets": {}},
+            "paper": {"kind": "paper", "preset": "paper", "tasks": every, "budgets": {}},
+            "cmaes": {"kind": "cmaes", "tasks": every, "budgets": dict.fromkeys(every, BUDGET),
+                      "popsize": 8, "sigma0": 0.15},
+            "ppo": {"kind": "ppo", "tasks": every, "budgets": dict.fromkeys(every, BUDGET),
+                    "hyperparams": "configs/rl/ppo.yml", "override": {}},
+        },
+        "train_seeds": [0, 1, 2, 3, 4], "snapshots": SNAPSHOTS,
+        "evaluation": {"episodes": 4, "seed": 10000, "arena_seed": 20000},
+        "conditions": {"randomized": {"randomize": True}},
+    }  # fmt: skip
+
+
+def _metrics(rng: np.random.Generator, ret: float, n: int = 4) -> dict[str, list[float]]:
+    m = {k: rng.uniform(0, 1, n).round(4).tolist() for k in METRICS}
+    m["episode_return"] = (ret + rng.normal(0, 2.0, n)).tolist()
+    m["fell"] = [0.0] * n
+    m["forward_velocity"] = (0.05 + 0.0001 * (ret - 250) + rng.normal(0, 0.002, n)).tolist()
+    return m
+
+
+def write_synthetic(out: Path) -> dict[str, Any]:
+    """A results folder as the suite writes it; its config."""
+    import yaml
+
+    cfg = synthetic_config()
+    rng = np.random.default_rng(0)
+    (out / "eval").mkdir(parents=True)
+    (out / "config.yaml").write_text(yaml.safe_dump(cfg))
+    (out / "starts.json").write_text(json.dumps([{"time": "2026-01-01T00:00:00+00:00",
+        "command": "amos bench synthetic.yaml --out X", "code_version": "abc1234"}]))  # fmt: skip
+    for task, (_, paper) in TASKS.items():
+        for cname, c in cfg["contenders"].items():
+            seeds = cfg["train_seeds"] if c["kind"] in ("cmaes", "ppo") else [None]
+            for seed in seeds:
+                if seed is None:
+                    base = STAND if c["kind"] == "stand" else paper
+                    rec = {"task": task, "contender": cname, "seed": None, "kind": c["kind"],
+                           "training": {"env_steps": 0, "wall_time": 0.0, "budget": 0},
+                           "snapshots": []}  # fmt: skip
+                else:
+                    base = paper + LEVEL[cname] + rng.normal(0, 5.0)
+                    steps = BUDGET + (352 if cname == "ppo" else -2250)
+                    rec = {"task": task, "contender": cname, "seed": seed, "kind": c["kind"],
+                           "training": {"env_steps": steps, "wall_time": 100.0 + seed,
+                                        "budget": BUDGET},
+                           "snapshots": [{"budget": b, "env_steps": b + 100,
+                                          "wall_time": 30.0 * b / 100_000,
+                                          "metrics": _metrics(rng, STAND + (base - STAND) * b
+                                                              / BUDGET)}
+                                         for b in SNAPSHOTS]}  # fmt: skip
+                    _train_dir(out, task, cname, seed, c["kind"], base, rng)
+                rec["conditions"] = {
+                    cond: {"env_kwargs": {}, "seeds": [10000, 10001, 10002, 10003],
+                           "options": None, "env_steps": 2000, "wall_time": 1.0,
+                           "metrics": _metrics(rng, base - (0 if cond == "nominal" else 10))}
+                    for cond in ("nominal", "randomized")
+                }  # fmt: skip
+                rec["eval_wall_time"] = 2.0
+                tag = "paper" if seed is None else f"seed{seed}"
+                f = out / "eval" / task / cname / f"{tag}.json"
+                f.parent.mkdir(parents=True, exist_ok=True)
+                f.write_text(json.dumps(rec))
+    return cfg
+
+
+def _train_dir(out: Path, task: str, cname: str, seed: int, kind: str, final: float,
+               rng: np.random.Generator) -> None:  # fmt: skip
+    d = out / "train" / task / cname / f"seed{seed}"
+    if kind == "cmaes":
+        d.mkdir(parents=True)
+        cols = ["generation", "evaluations", "env_steps", "best", "mean", "heldout_best",
+                "spread", "wall_time"]  # fmt: skip
+        with open(d / "progress.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(cols)
+            for g in range(10):
+                best = STAND + (final - STAND) * (g + 1) / 10
+                w.writerow([g, 17 * (g + 1), 29_750 * (g + 1), best, best - 10, best - 5, 0.1,
+                            3.0 * g])  # fmt: skip
+    else:
+        seg = d / "monitor" / "seg0"
+        seg.mkdir(parents=True)
+        with open(seg / "0.monitor.csv", "w") as f:
+            f.write('#{"t_start": 0.0, "env_id": "x"}\nr,l,t\n')
+            for i in range(300):
+                r = STAND + (final - STAND) * i / 300 + rng.normal(0, 5)
+                f.write(f"{r},1000,{i * 0.5}\n")
+
+
+@pytest.fixture()
+def folder(tmp_path: Path) -> tuple[dict[str, Any], Path]:
+    out = tmp_path / "out"
+    return write_synthetic(out), out
+
+
+def test_report_writes_tables_statistics_and_figures(folder) -> None:
+    from amos_gym.bench import report
+
+    cfg, out = folder
+    res = report.write(cfg, out, "cmd", reps=200)
+    assert res["complete"] and res["format_version"] == report.FORMAT_VERSION
+    for name in report.FIGURES:
+        assert (out / f"{name}.png").stat().st_size > 1000, name
+    st = json.loads((out / "results.json").read_text())["statistics"]
+    assert set(st["iqm"]) == {"nominal", "randomized"}
+    assert st["iqm"]["nominal"]["paper"]["iqm"] == pytest.approx(1.0)
+    assert st["iqm"]["nominal"]["stand"]["iqm"] == pytest.approx(0.0)
+    for c in ("cmaes", "ppo"):
+        e = st["iqm"]["nominal"][c]
+        assert e["runs"] == 5 and e["ci"][0] <= e["iqm"] <= e["ci"][1]
+        assert set(st["snapshots"][c]) == {str(b) for b in SNAPSHOTS}
+        assert [r["budget"] for r in st["per_task_snapshots"]["wd06_walk"][c]] == SNAPSHOTS
+    assert st["improvement"]["nominal"]["cmaes"]["p"] == 1.0
+    assert len(st["profiles"]["contenders"]["ppo"]["profile"]) == len(st["profiles"]["tau"])
+    text = (out / "table.md").read_text()
+    for s in ("| paper |", "untrained contenders (`stand`, `paper`)", "return (± over seeds)",
+              "return (± over episodes)",
+              "score IQM [95 % CI]", "297,750 / 300,000", "### Robustness", "ddof 1",
+              "### Score IQM [95 % CI] over tasks at each snapshot",
+              "### Probability of improvement over the paper"):  # fmt: skip
+        assert s in text, s
+    assert "cmaes's IQM" in text and "is above the paper's 1 at nominal" in text
+    assert "ppo's IQM" in text and "is below the paper's 1 at nominal" in text
+
+
+def test_report_survives_a_partial_run(folder) -> None:
+    from amos_gym.bench import report
+
+    cfg, out = folder
+    for f in (out / "eval" / "wd08_walk" / "ppo").glob("*.json"):
+        f.unlink()
+    rec = json.loads((out / "eval" / "wd06_walk" / "cmaes" / "seed0.json").read_text())
+    rec.pop("snapshots")
+    (out / "eval" / "wd06_walk" / "cmaes" / "seed0.json").write_text(json.dumps(rec))
+    res = report.write(cfg, out, reps=50)
+    assert not res["complete"] and "wd08_walk/ppo/seed0" in res["missing_jobs"]
+    ppo = res["statistics"]["iqm"]["nominal"]["ppo"]
+    assert ppo["task_names"] == ["wd06_walk"] and not ppo["all_tasks"]
+    assert "(the tasks it runs)" in " ".join(res["findings"])
+
+
+def _st(cis: dict[str, tuple[float, float, float]]) -> dict[str, Any]:
+    iqm = {c: {"iqm": v, "ci": [lo, hi], "runs": 5, "task_names": ["t"], "all_tasks": True}
+           for c, (v, lo, hi) in cis.items()}  # fmt: skip
+    return {"iqm": {"nominal": iqm}, "improvement": {"nominal": {}}}
+
+
+def test_findings_state_a_difference_only_where_the_ci_excludes_it() -> None:
+    from amos_gym.bench import report
+
+    out = report.findings(_st({"a": (0.42, 0.31, 0.55), "b": (1.1, 0.9, 1.3),
+                               "c": (1.4, 1.2, 1.6), "d": (0.95, 0.5, 1.0)}))  # fmt: skip
+    assert out[0] == ("a's IQM 0.42 [0.31, 0.55] is below the paper's 1 at nominal on t "
+                      "(95 % CI excludes it).")  # fmt: skip
+    assert "no difference from the paper's 1 shown" in out[1] and "above" not in out[1]
+    assert "is above the paper's 1" in out[2]
+    assert "no difference" in out[3]  # the CI reaches 1
+    st = _st({"a": (0.42, 0.31, 0.55)})
+    st["improvement"]["nominal"] = {"a": {"p": 0.6, "ci": [0.4, 0.8]}}
+    assert report.findings(st)[-1].endswith("no difference shown (95 % CI contains 0.5).")
+    st["improvement"]["nominal"] = {"a": {"p": 0.9, "ci": [0.7, 1.0]}}
+    assert "a improves on the paper" in report.findings(st)[-1]
