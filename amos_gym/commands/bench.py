@@ -106,6 +106,6 @@ def run(args: argparse.Namespace) -> int:
         print(interrupted(cfg, out), file=sys.stderr)
         return 130
     state = "" if res["complete"] else "; INCOMPLETE"
-    print(f"{out}: table.md, results.json, learning_curves.png, speed.png, robustness.png "
-          f"({time.perf_counter() - t0:.0f} s{state})")  # fmt: skip
+    figures = ", ".join(f"{name}.png" for name in report.FIGURES)
+    print(f"{out}: table.md, results.json, {figures} ({time.perf_counter() - t0:.0f} s{state})")
     return 1 if failures else 0
