@@ -172,7 +172,11 @@ class ExportedController:
         nxt = np.empty_like(a)
         for t, lo, hi in self.blocks():
             v = a[:, lo:hi]
-            nxt[:, lo:hi] = v if t == "linear" else np.tanh(v) if t == "tanh" else 1 / (1 + np.exp(-v))
+            if t == "tanh":
+                v = np.tanh(v)
+            elif t == "sigmoid":
+                v = 1.0 / (1.0 + np.exp(-v))
+            nxt[:, lo:hi] = v
         out = nxt[:, self.output_index].copy()
         if self.stage is not None:
             s = self.stage
@@ -326,9 +330,7 @@ def load(
             f"unknown controller {controller!r}; valid controllers: {', '.join(CONTROLLERS)}"
         )
     if not (reflexes is True or reflexes is False or reflexes in REFLEX_PRESETS):
-        raise ExportError(
-            f"unknown reflexes {reflexes!r}; valid: {', '.join(REFLEX_PRESETS)}"
-        )
+        raise ExportError(f"unknown reflexes {reflexes!r}; valid: {', '.join(REFLEX_PRESETS)}")
     params, net, meta, file_robot, file_kind = None, None, {}, None, None
     if network in BUILTIN:
         kind = BUILTIN[network]

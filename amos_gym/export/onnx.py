@@ -42,7 +42,7 @@ def build_model(ex: ExportedController, float32: bool = False):
         nodes.append(helper.make_node(op, ins, [out], name=out, **attrs))
         return out
 
-    n_units, nin = len(ex.unit_names), ex.n_units_in
+    nin = ex.n_units_in
     # o = [input units, state]: the model inputs placed among the fixed ones
     u = "inputs"
     if ex.fixed_inputs or not np.array_equal(ex.input_unit_index(), np.arange(nin)):

@@ -51,8 +51,10 @@ def main() -> None:
         data = record(robot)
         np.savez_compressed(OUT / f"{robot}_obstacles.npz", **data)
         s, c = data["sensors"], data["contacts"]
-        print(f"{robot}: {len(s)} steps, sensors in [{s.min():.3f}, {s.max():.3f}], "
-              f"IR rows > 0: {(s[:, 1:] > 0).any(axis=1).mean():.2f}, contacts mean {c.mean():.2f}")
+        print(
+            f"{robot}: {len(s)} steps, sensors in [{s.min():.3f}, {s.max():.3f}], "
+            f"IR rows > 0: {(s[:, 1:] > 0).any(axis=1).mean():.2f}, contacts mean {c.mean():.2f}"
+        )
 
 
 if __name__ == "__main__":
