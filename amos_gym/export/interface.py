@@ -141,8 +141,12 @@ class ExportedController:
             e = np.zeros(0, dtype=np.intp)
             return e, e, np.zeros(0), e
         m, p, g, i = zip(*rows, strict=True)
-        return (np.array(m, dtype=np.intp), np.array(p, dtype=np.intp), np.array(g),
-                np.array(i, dtype=np.intp))  # fmt: skip
+        return (
+            np.array(m, dtype=np.intp),
+            np.array(p, dtype=np.intp),
+            np.array(g),
+            np.array(i, dtype=np.intp),
+        )
 
     def blocks(self) -> list[tuple[str, int, int]]:
         """The state's transfer blocks (transfer, start, stop), in order (contiguous)."""
@@ -262,13 +266,21 @@ def from_controller(
     ms = ctrl.motor_stage
     if ms is not None:
         legs = tuple(
-            StageLeg(t, c, f, -1 if sr is None else sr - nin, -1 if er is None else er - nin,
-                     float(k), float(front))
+            StageLeg(
+                t,
+                c,
+                f,
+                -1 if sr is None else sr - nin,
+                -1 if er is None else er - nin,
+                float(k),
+                float(front),
+            )
             for t, c, f, sr, er, k, front in ms.legs
-        )  # fmt: skip
+        )
         p = {k.split(".", 1)[1]: float(np.asarray(v)) for k, v in ms._p.items()}
-        stage = MotorStageNumbers(ms.c_mid, ms.c_half, ms.f_mid, ms.f_half, ms.x_mid,
-                                  ms.x_half, legs=legs, **p)  # fmt: skip
+        stage = MotorStageNumbers(
+            ms.c_mid, ms.c_half, ms.f_mid, ms.f_half, ms.x_mid, ms.x_half, legs=legs, **p
+        )
     rest = ctrl.runner.rest_state[0]
     return ExportedController(
         robot=robot,
@@ -388,9 +400,13 @@ def load(
             )
         else:
             ctrl = LocomotionController(
-                legs, params=params, pattern=pattern, network=net, reflexes=reflexes,
+                legs,
+                params=params,
+                pattern=pattern,
+                network=net,
+                reflexes=reflexes,
                 ctr_reach=ctr_reach,
-            )  # fmt: skip
+            )
     except (ValueError, KeyError) as e:
         raise ExportError(f"{source} as the {kind} controller of {robot}: {e}") from None
     return from_controller(ctrl, robot, pattern=pattern, source=source, meta=meta)

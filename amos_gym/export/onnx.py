@@ -77,8 +77,12 @@ def build_model(ex: ExportedController, float32: bool = False):
         node("Identity", parts, "next_state")
     else:
         node("Concat", parts, "next_state", axis=1)
-    motors = node("Gather", ["next_state", const("motor_index", ex.output_index, np.int64)],
-                  "motor_neurons" if ex.stage is not None else "motors", axis=1)  # fmt: skip
+    motors = node(
+        "Gather",
+        ["next_state", const("motor_index", ex.output_index, np.int64)],
+        "motor_neurons" if ex.stage is not None else "motors",
+        axis=1,
+    )
     if ex.stage is not None:
         _motor_stage(ex, node, const, motors)
 
@@ -131,10 +135,16 @@ def _motor_stage(ex: ExportedController, node, const, motors: str) -> None:
     mf = cols("m_F", [leg.f for leg in legs])
     sr = select("SR", [leg.sr for leg in legs])
     er = select("ER", [leg.er for leg in legs])
-    qc = node("Add", [const("c_mid", s.c_mid), node("Mul", [const("c_half", s.c_half), mc],
-                                                         "qc0_h")], "qc0")  # fmt: skip
-    qf = node("Add", [const("f_mid", s.f_mid), node("Mul", [const("f_half", s.f_half), mf],
-                                                         "qf0_h")], "qf0")  # fmt: skip
+    qc = node(
+        "Add",
+        [const("c_mid", s.c_mid), node("Mul", [const("c_half", s.c_half), mc], "qc0_h")],
+        "qc0",
+    )
+    qf = node(
+        "Add",
+        [const("f_mid", s.f_mid), node("Mul", [const("f_half", s.f_half), mf], "qf0_h")],
+        "qf0",
+    )
     # searching: qc -= (k_CTr search_ctr) A, qf += (f_front search_fti) A
     k_c = [leg.k_ctr * s.search_ctr for leg in legs]
     k_f = [leg.front * s.search_fti for leg in legs]
@@ -149,18 +159,27 @@ def _motor_stage(ex: ExportedController, node, const, motors: str) -> None:
     qf = node("Add", [qf, node("Mul", [er, df], "er_f")], "qf2")
     mt = node("Add", [mt, node("Mul", [er, const("elev_tc", s.elev_tc)], "er_t")], "m_T2")
     # back to actions
-    mc = node("Div", [node("Sub", [qc, const("x_mid", s.x_mid)], "qc3"),
-                      const("x_half", s.x_half)], "m_C2")  # fmt: skip
-    mf = node("Div", [node("Sub", [qf, const("f_mid2", s.f_mid)], "qf3"),
-                      const("f_half2", s.f_half)], "m_F2")  # fmt: skip
+    mc = node(
+        "Div",
+        [node("Sub", [qc, const("x_mid", s.x_mid)], "qc3"), const("x_half", s.x_half)],
+        "m_C2",
+    )
+    mf = node(
+        "Div",
+        [node("Sub", [qf, const("f_mid2", s.f_mid)], "qf3"), const("f_half2", s.f_half)],
+        "m_F2",
+    )
     keep = np.ones(n_out)
     out = node("Mul", [motors, const("keep", keep_cols(keep, legs))], "kept")
     for name, col, v in (("T", "t", mt), ("C", "c", mc), ("F", "f", mf)):
         put = np.zeros((len(legs), n_out))
         for k, leg in enumerate(legs):
             put[k, getattr(leg, col)] = 1.0
-        out = node("Add", [out, node("MatMul", [v, const(f"put_{name}", put)], f"put{name}")],
-                   "motors" if name == "F" else f"with_{name}")  # fmt: skip
+        out = node(
+            "Add",
+            [out, node("MatMul", [v, const(f"put_{name}", put)], f"put{name}")],
+            "motors" if name == "F" else f"with_{name}",
+        )
 
 
 def keep_cols(keep: np.ndarray, legs) -> np.ndarray:

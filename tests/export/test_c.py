@@ -35,8 +35,12 @@ class CStep:
         src, header = write_c(ex, tmp_path / f"{name}.c")
         assert header.exists() and f'#include "{header.name}"' in src.read_text()
         so = tmp_path / f"lib{name}.so"
-        subprocess.run([CC, *FLAGS, "-shared", "-fPIC", "-o", str(so), str(src), "-lm"],
-                       check=True, capture_output=True, text=True)  # fmt: skip
+        subprocess.run(
+            [CC, *FLAGS, "-shared", "-fPIC", "-o", str(so), str(src), "-lm"],
+            check=True,
+            capture_output=True,
+            text=True,
+        )
         lib = ctypes.CDLL(str(so))
         ptr = np.ctypeslib.ndpointer(np.float64, flags="C_CONTIGUOUS")
         lib.amos_step.argtypes, lib.amos_step.restype = [ptr, ptr, ptr], None

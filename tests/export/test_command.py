@@ -46,8 +46,10 @@ def test_export_best_files_and_float32(tmp_path):
         (["paper", "--pattern", "sideways", "--onnx", "x.onnx"], "unknown walking pattern"),
         (["paper", "--pattern", "forward,lar", "--onnx", "x.onnx"], "one pattern"),
         (["paper-sensor", "--robot", "wd07", "--onnx", "x.onnx"], "unknown robot 'wd07'"),
-        (["paper-sensor", "--robot", "wd08", "--reflexes", "backbone", "--onnx", "x.onnx"],
-         "only AMOS-WD06"),
+        (
+            ["paper-sensor", "--robot", "wd08", "--reflexes", "backbone", "--onnx", "x.onnx"],
+            "only AMOS-WD06",
+        ),
         (["paper-sensor", "--c", "x.txt"], "must end with .c"),
         (["paper-sensor", "--controller", "locomotion", "--onnx", "x.onnx"], "contradicts"),
         (["paper", "--ctr-reach", "3", "--onnx", "x.onnx"], "ctr_reach"),
@@ -55,7 +57,7 @@ def test_export_best_files_and_float32(tmp_path):
         (["BAD", "--controller", "sensor", "--onnx", "x.onnx"], "not an amos-gym/params-v1"),
         (["paper-sensor", "--onnx", "NODIR/x.onnx"], "cannot write"),
     ],
-)  # fmt: skip
+)
 def test_bad_input_exits_2_naming_it(argv, message, tmp_path, capsys):
     ParameterSet().to_json(tmp_path / "p.json")
     (tmp_path / "bad.json").write_text('{"a": 1}')

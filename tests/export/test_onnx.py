@@ -82,8 +82,17 @@ def test_evolved_network_and_locomotion_with_backbone(tmp_path):
     best = load_best(SPEED)
     ctrl = LocomotionController(6, params=best.params, pattern="forward", reflexes="all")
     ex = load(str(SPEED), pattern="forward", reflexes="all")
-    assert ex.input_names == ("NP2", "FC.R1", "FC.R2", "FC.R3", "FC.L1", "FC.L2", "FC.L3",
-                              "IR_FR", "IR_FL")  # fmt: skip
+    assert ex.input_names == (
+        "NP2",
+        "FC.R1",
+        "FC.R2",
+        "FC.R3",
+        "FC.L1",
+        "FC.L2",
+        "FC.L3",
+        "IR_FR",
+        "IR_FL",
+    )
     assert ex.output_names[-1] == "BJ" and set(ex.fixed_inputs) == {"I1", "I2", "I3", "I4", "I5"}
     x = model_inputs(ex.input_names, sensors, contacts, "wd06")
     ref, _ = reference(ctrl, x, ex.input_names)
@@ -125,15 +134,18 @@ def test_metadata_is_the_compiled_interface():
     meta = {p.key: p.value for p in model.metadata_props}
     net = ctrl.compiled
     assert json.loads(meta["inputs"]) == list(net.input_names)
-    assert json.loads(meta["inputs"])[-LEGS["wd08"] :] == [f"FC.{s}{i}" for s in "RL"
-                                                           for i in range(1, 5)]  # fmt: skip
+    assert json.loads(meta["inputs"])[-LEGS["wd08"] :] == [
+        f"FC.{s}{i}" for s in "RL" for i in range(1, 5)
+    ]
     assert json.loads(meta["outputs"]) == list(ctrl.motor_names)
     assert json.loads(meta["state"]) == list(net.names[net.n_inputs :])
     assert int(meta["state_size"]) == net.n - net.n_inputs
     assert meta["step_hz"] == "25" and meta["dtype"] == "float64"
     np.testing.assert_array_equal(json.loads(meta["rest_state"]), ex.rest_state)
-    shapes = {v.name: [d.dim_param or d.dim_value for d in v.type.tensor_type.shape.dim]
-              for v in (*model.graph.input, *model.graph.output)}  # fmt: skip
+    shapes = {
+        v.name: [d.dim_param or d.dim_value for d in v.type.tensor_type.shape.dim]
+        for v in (*model.graph.input, *model.graph.output)
+    }
     assert shapes == {
         "inputs": ["batch", len(net.input_names)],
         "state": ["batch", ex.n_state],
