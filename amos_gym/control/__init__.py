@@ -7,11 +7,13 @@ from amos_gym.control.policies import (
     default_observation_structure,
     load_params,
 )
+from amos_gym.control.stand import StandPolicy
 
 __all__ = [
     "LocomotionPolicy",
     "PersistentTurnPolicy",
     "SensorDrivenPolicy",
+    "StandPolicy",
     "default_observation_structure",
     "load_params",
 ]

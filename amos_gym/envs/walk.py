@@ -1,4 +1,4 @@
-"""Walking on flat ground: ``AmosWD06-v0`` and ``AmosWD08-v0``."""
+"""Walking on flat ground: ``AmosWD06-v1`` and ``AmosWD08-v1`` (``-v0``: the old reward)."""
 
 from __future__ import annotations
 
@@ -41,6 +41,18 @@ COMMAND_BOUND = 5.0
 #: Patterns drawn by ``command="random"`` (every locomotion pattern; not ``reflex``).
 RANDOM_COMMANDS: tuple[str, ...] = tuple(k for k in COMMANDS if k != "reflex")
 _NAME_WIDTH = max(len(k) for k in (*COMMANDS, "custom"))
+#: Reward versions (``reward_version``): 0 the ``-v0`` ids' reward, 1 the current one.
+REWARD_VERSIONS = (0, 1)
+#: s: a touchdown counts as a step after at least this long off the ground (v1's stepping
+#: measure). The paper's marching gait swings a foot 0.56-0.64 s (14-16 control steps; WD06's
+#: middle legs partly 0.24 s), contact chatter lasts 0.04-0.08 s, and the zero action's one
+#: settling lift after reset 0.04-0.16 s (``docs/changelog.md``).
+MIN_SWING = 0.2
+#: s: a leg counts as stepping while its last step is at most this old. The paper's marching
+#: gait steps every 1.28 s (32 control steps; 34 at most), the window is about 1.5 of its cycles.
+STEPPING_WINDOW = 2.0
+#: The reset options of the walking task.
+RESET_OPTIONS = ("heading", "position")
 
 
 def command_target(command: str | tuple[float, float, float]) -> tuple[float, float, float]:
@@ -71,6 +83,11 @@ class WalkState(TaskState):
     filled: np.ndarray  # (R,) steps since reset (how many of them are filled)
     command: np.ndarray  # (R, 3) the row's target (vx, vy, yaw_rate)
     names: np.ndarray  # (R,) str: the row's pattern name ("custom" for an explicit triple)
+    # reward v1's stepping measure (unused by v0)
+    swing: int  # control steps off the ground before a touchdown counts as a step
+    stepping_window: int  # control steps a step keeps its leg "stepping"
+    air: np.ndarray  # (R, legs) int: control steps each foot has been off the ground
+    last_step: np.ndarray  # (R, legs) int: the control step (1, 2, ...) of each leg's last step
 
 
 class WalkScenario(Scenario):
@@ -86,11 +103,18 @@ class WalkScenario(Scenario):
         yaw_sigma: float = 0.35,
         velocity_window: float = 1.0,
         include_command: bool = True,
+        reward_version: int = 1,
         **kwargs: Any,
     ) -> None:
         super().__init__(robot=robot, **kwargs)
         if not (math.isfinite(velocity_window) and velocity_window >= 0):
             raise ValueError(f"velocity_window must be >= 0 s, got {velocity_window!r}")
+        if isinstance(reward_version, bool) or reward_version not in REWARD_VERSIONS:
+            raise ValueError(
+                f"reward_version must be one of {REWARD_VERSIONS} (0: the -v0 ids' reward), "
+                f"got {reward_version!r}"
+            )
+        self.reward_version = int(reward_version)
         self.velocity_window = float(velocity_window)
         self.random = isinstance(command, str) and command.lower() == "random"
         if self.random:
@@ -117,11 +141,25 @@ class WalkScenario(Scenario):
             filled=np.zeros(rows.n, dtype=np.int64),
             command=np.tile(np.asarray(self.command, dtype=float), (rows.n, 1)),
             names=np.full(rows.n, self.command_name, dtype=f"<U{_NAME_WIDTH}"),
+            swing=max(1, round(MIN_SWING / rows.dt)),
+            stepping_window=max(1, round(STEPPING_WINDOW / rows.dt)),
+            air=np.zeros((rows.n, self.robot.n_legs), dtype=np.int64),
+            last_step=np.full((rows.n, self.robot.n_legs), _NEVER, dtype=np.int64),
         )
 
     def reset_row(self, state: WalkState, rows: Rows, row: int, qpos, qvel, options) -> None:
+        heading, position = _start_pose(options)
+        if heading is not None:  # rotate the trunk about world z: q <- q_z(heading) * q
+            a = rows.index.qadr + 3
+            c, s = math.cos(0.5 * heading), math.sin(0.5 * heading)
+            w, x, y, z = qpos[a : a + 4].tolist()
+            qpos[a : a + 4] = (c * w - s * z, c * x - s * y, c * y + s * x, c * z + s * w)
+        if position is not None:
+            qpos[rows.index.qadr : rows.index.qadr + 2] = position
         state.velocities[row] = 0.0
         state.filled[row] = 0
+        state.air[row] = 0
+        state.last_step[row] = _NEVER
         if self.random:
             name = RANDOM_COMMANDS[int(rows.rngs[row].integers(len(RANDOM_COMMANDS)))]
             state.names[row] = name
@@ -140,9 +178,44 @@ class WalkScenario(Scenario):
         filled = state.filled.take(idx)
         state.velocities[idx, filled % state.window] = rows.heading_rates
         state.filled[idx] = filled + 1
-        return {}
+        if self.reward_version == 0:
+            return {}
+        # v1: the tracking kernels of the window's mean velocities, the stepping measure and
+        # the motion gate (the AmosWalkEnv docstring)
+        sel = slice(None) if len(idx) == rows.n else idx  # every row: views, not copies
+        step = filled + 1
+        on = info["foot_contacts"] > 0.0
+        air = state.air[sel]
+        landed = on & (air >= state.swing)
+        last = np.where(landed, step[:, None], state.last_step[sel])
+        state.last_step[sel] = last
+        state.air[sel] = np.where(on, 0, air + 1)
+        stepping = (step[:, None] - last < state.stepping_window).mean(axis=1)
+        n = np.minimum(step, state.window)
+        v = state.velocities[sel].sum(axis=1) / n[:, None]
+        cmd = state.command[sel]
+        e = v - cmd
+        e = e * e
+        k_lin = np.exp((e[:, 0] + e[:, 1]) * self._lin[0])
+        k_yaw = np.exp(e[:, 2] * self._yaw[0])
+        c = cmd * cmd  # the kernels of standing still (v = 0, w = 0)
+        base = np.exp((c[:, 0] + c[:, 1]) * self._lin[0]) * np.exp(c[:, 2] * self._yaw[0])
+        moving = base < 1.0
+        gate = (k_lin * k_yaw - base) / np.where(moving, 1.0 - base, 1.0)
+        gate = np.where(moving, np.clip(gate, 0.0, 1.0), stepping)
+        return {
+            "tracking_linear": k_lin,
+            "tracking_yaw": k_yaw,
+            "stepping": stepping,
+            "tracking_gate": gate,
+        }
 
     def reward(self, state: WalkState, rows: Rows, idx: np.ndarray, info: Info, action):
+        if self.reward_version == 1:
+            gate = info["tracking_gate"]
+            r_lin = info["tracking_linear"] * gate * self.w_lin
+            r_yaw = info["tracking_yaw"] * gate * self.w_yaw
+            return r_lin + r_yaw, {"reward_linear": r_lin, "reward_yaw": r_yaw}
         # the mean velocities of the window (unfilled slots hold 0), their squared errors
         sel = slice(None) if len(idx) == rows.n else idx  # every row: views, not copies
         n = np.minimum(state.filled[sel], state.window)
@@ -152,6 +225,44 @@ class WalkScenario(Scenario):
         r_lin = np.exp((e[:, 0] + e[:, 1]) * self._lin[0]) * self._lin[1]
         r_yaw = np.exp(e[:, 2] * self._yaw[0]) * self._yaw[1]
         return r_lin + r_yaw, {"reward_linear": r_lin, "reward_yaw": r_yaw}
+
+
+#: ``last_step`` of a leg that has not stepped since reset.
+_NEVER = -(2**40)
+
+
+def _start_pose(options: Any) -> tuple[float | None, np.ndarray | None]:
+    """(heading rad, position (x, y)) of the reset options (None: not given); ValueError for
+    an unknown key, a heading that is not a finite number or a position that is not 2 finite
+    numbers."""
+    unknown = [k for k in options if k not in RESET_OPTIONS]
+    if unknown:
+        raise ValueError(
+            f"unknown reset option {unknown[0]!r} of the walking env; valid: "
+            f"{', '.join(RESET_OPTIONS)}"
+        )
+    heading = options.get("heading")
+    if heading is not None:
+        try:
+            heading = float(heading)
+        except (TypeError, ValueError):
+            heading = math.nan
+        if not math.isfinite(heading):
+            raise ValueError(
+                f"reset option 'heading' must be a finite number (rad), got {options['heading']!r}"
+            )
+    position = options.get("position")
+    if position is not None:
+        try:
+            position = np.array(position, dtype=float)
+        except (TypeError, ValueError):
+            position = np.full(1, np.nan)
+        if position.shape != (2,) or not np.isfinite(position).all():
+            raise ValueError(
+                f"reset option 'position' must be 2 finite numbers (x, y) in m, got "
+                f"{options['position']!r}"
+            )
+    return heading, position
 
 
 class AmosWalkEnv(AmosEnv):
