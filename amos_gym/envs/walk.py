@@ -45,12 +45,12 @@ _NAME_WIDTH = max(len(k) for k in (*COMMANDS, "custom"))
 REWARD_VERSIONS = (0, 1)
 #: s: a touchdown counts as a step after at least this long off the ground (v1's stepping
 #: measure). The paper's marching gait swings a foot 0.56-0.64 s (14-16 control steps; WD06's
-#: middle legs partly 0.24 s), contact chatter lasts 0.04-0.08 s, and the zero action's one
-#: settling lift after reset 0.04-0.16 s (``docs/changelog.md``).
+#: middle legs partly 0.24 s); contact chatter lasts 0.04-0.08 s (``docs/changelog.md``).
 MIN_SWING = 0.2
-#: s: a leg counts as stepping while its last step is at most this old. The paper's marching
-#: gait steps every 1.28 s (32 control steps; 34 at most), the window is about 1.5 of its cycles.
-STEPPING_WINDOW = 2.0
+#: s: a leg counts as stepping while its last two steps lie within this window. The paper's
+#: marching gait steps every 1.28 s (32 control steps, 34 at most): two of its steps fit in 3 s,
+#: the zero action's one settling step after reset never gets a second one.
+STEPPING_WINDOW = 3.0
 #: The reset options of the walking task.
 RESET_OPTIONS = ("heading", "position")
 
@@ -88,6 +88,7 @@ class WalkState(TaskState):
     stepping_window: int  # control steps a step keeps its leg "stepping"
     air: np.ndarray  # (R, legs) int: control steps each foot has been off the ground
     last_step: np.ndarray  # (R, legs) int: the control step (1, 2, ...) of each leg's last step
+    prev_step: np.ndarray  # (R, legs) int: and of the step before it
 
 
 class WalkScenario(Scenario):
@@ -104,6 +105,8 @@ class WalkScenario(Scenario):
         velocity_window: float = 1.0,
         include_command: bool = True,
         reward_version: int = 1,
+        min_swing: float = MIN_SWING,
+        stepping_window: float = STEPPING_WINDOW,
         **kwargs: Any,
     ) -> None:
         super().__init__(robot=robot, **kwargs)
@@ -115,6 +118,11 @@ class WalkScenario(Scenario):
                 f"got {reward_version!r}"
             )
         self.reward_version = int(reward_version)
+        for name, value in (("min_swing", min_swing), ("stepping_window", stepping_window)):
+            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a finite number of seconds > 0, got {value!r}")
+        self.min_swing = float(min_swing)
+        self.stepping_window = float(stepping_window)
         self.velocity_window = float(velocity_window)
         self.random = isinstance(command, str) and command.lower() == "random"
         if self.random:
@@ -141,10 +149,11 @@ class WalkScenario(Scenario):
             filled=np.zeros(rows.n, dtype=np.int64),
             command=np.tile(np.asarray(self.command, dtype=float), (rows.n, 1)),
             names=np.full(rows.n, self.command_name, dtype=f"<U{_NAME_WIDTH}"),
-            swing=max(1, round(MIN_SWING / rows.dt)),
-            stepping_window=max(1, round(STEPPING_WINDOW / rows.dt)),
+            swing=max(1, round(self.min_swing / rows.dt)),
+            stepping_window=max(1, round(self.stepping_window / rows.dt)),
             air=np.zeros((rows.n, self.robot.n_legs), dtype=np.int64),
             last_step=np.full((rows.n, self.robot.n_legs), _NEVER, dtype=np.int64),
+            prev_step=np.full((rows.n, self.robot.n_legs), _NEVER, dtype=np.int64),
         )
 
     def reset_row(self, state: WalkState, rows: Rows, row: int, qpos, qvel, options) -> None:
@@ -160,6 +169,7 @@ class WalkScenario(Scenario):
         state.filled[row] = 0
         state.air[row] = 0
         state.last_step[row] = _NEVER
+        state.prev_step[row] = _NEVER
         if self.random:
             name = RANDOM_COMMANDS[int(rows.rngs[row].integers(len(RANDOM_COMMANDS)))]
             state.names[row] = name
@@ -187,10 +197,12 @@ class WalkScenario(Scenario):
         on = info["foot_contacts"] > 0.0
         air = state.air[sel]
         landed = on & (air >= state.swing)
-        last = np.where(landed, step[:, None], state.last_step[sel])
-        state.last_step[sel] = last
+        last = state.last_step[sel]
+        prev = np.where(landed, last, state.prev_step[sel])
+        state.prev_step[sel] = prev
+        state.last_step[sel] = np.where(landed, step[:, None], last)
         state.air[sel] = np.where(on, 0, air + 1)
-        stepping = (step[:, None] - last < state.stepping_window).mean(axis=1)
+        stepping = (step[:, None] - prev < state.stepping_window).mean(axis=1)
         n = np.minimum(step, state.window)
         v = state.velocities[sel].sum(axis=1) / n[:, None]
         cmd = state.command[sel]
@@ -306,40 +318,70 @@ class AmosWalkEnv(AmosEnv):
     ray that sees nothing reads ``max(N(0, sigma^2), 0)``.
 
     ## Rewards
-    ``reward = reward_linear + reward_yaw - ctrl_cost - contact_cost`` with v = (vx, vy) and w
-    the means over the last ``velocity_window`` seconds (25 control steps by default; fewer at
-    the start of an episode) of the trunk's per-step displacement / dt in its heading frame and
-    of its per-step yaw change / dt:
+    ``reward = reward_linear + reward_yaw + reward_ctrl + reward_contact`` (this order) with
+    v = (vx, vy) and w the means over the last ``velocity_window`` seconds (25 control steps by
+    default; fewer at the start of an episode) of the trunk's per-step displacement / dt in its
+    heading frame and of its per-step yaw change / dt, and the tracking kernels
 
-    - ``reward_linear = linear_tracking_weight * exp(-|v - v_cmd|^2 / linear_sigma^2)``
-    - ``reward_yaw = yaw_tracking_weight * exp(-(w - w_cmd)^2 / yaw_sigma^2)``
-    - ``ctrl_cost = ctrl_cost_weight * |action|^2``
-    - ``contact_cost = contact_cost_weight * F_trunk / (m g)``: F_trunk is the normal contact
+    - ``k_lin = exp(-|v - v_cmd|^2 / linear_sigma^2)``, ``k_yaw = exp(-(w - w_cmd)^2 /
+      yaw_sigma^2)``.
+
+    Reward v1 (``reward_version=1``, the ``-v1`` ids) gates both kernels by the motion that
+    standing still cannot show:
+
+    - ``B = exp(-|v_cmd|^2 / linear_sigma^2) * exp(-w_cmd^2 / yaw_sigma^2)``, the product of the
+      kernels when standing still (v = 0, w = 0);
+    - ``P = clip((k_lin * k_yaw - B) / (1 - B), 0, 1)`` where ``B < 1`` (the command asks for
+      motion): 0 standing still (or anything tracking no better), 1 tracking exactly;
+    - ``P = S``, the stepping measure, where ``B == 1`` (a zero command: ``marching``,
+      ``reflex``): the fraction of legs whose last two steps both lie within the last
+      ``stepping_window`` seconds (3 s), a step being a touchdown (the noise-free foot
+      contact of ``info["foot_contacts"]`` going from 0 to > 0) after at least ``min_swing``
+      seconds (0.2 s) off the ground. Standing, holding legs up, a one-off posture change and
+      contact chatter earn 0;
+    - ``reward_linear = linear_tracking_weight * k_lin * P``
+    - ``reward_yaw = yaw_tracking_weight * k_yaw * P``
+    - ``reward_ctrl = -ctrl_cost_weight * |action|^2``
+    - ``reward_contact = -contact_cost_weight * F_trunk / (m g)``: F_trunk is the normal contact
       force on the trunk parts (``env_touch_*`` touch sensors that the env adds on box sites
       around the trunk's collision boxes), so a dragging belly costs and the feet do not
 
+    ``info`` adds ``tracking_linear`` (k_lin), ``tracking_yaw`` (k_yaw), ``stepping`` (S) and
+    ``tracking_gate`` (P). Over 10 s (WD06, seeds 0..2) the start posture held earns -15 (the
+    control cost only) under every command, the paper's gait of the command 175 to 322
+    (``forward`` 198, ``marching`` 322); WD08 likewise (``docs/changelog.md``).
+
+    Reward v0 (``reward_version=0``, the ``-v0`` ids, kept bit for bit for old records):
+    ``reward_linear = linear_tracking_weight * k_lin``, ``reward_yaw = yaw_tracking_weight *
+    k_yaw``, the same costs, no gate and none of v1's info. Standing still earned 58 % of the
+    paper's forward gait's return under ``forward`` (168 against 291 over 10 s; the zero action
+    183, 63 %), 90 % under the turns and 101 % under ``marching``, because the yaw term paid in
+    full for not turning and the linear kernel 24 % at zero speed; SAC learned to stand.
+
     Why a window: within a control step a walking trunk lurches (the paper's forward gait:
     per-step forward velocity 7.1 +- 13.8 cm/s), so a kernel on per-step velocities scored
-    standing still (return 183 over 10 s) above walking at the command (110). Over 1 s the
-    gait's oscillation averages out: walking forward scores 291, standing 183, marching on the
-    spot 166, walking backward 108 (``docs/benchmark.md``, the window sweep).
+    standing still above walking at the command (v0: 183 against 110 over 10 s). Over 1 s the
+    gait's oscillation averages out (``amos_gym.experiments.reward_window``).
 
     Table 1 patterns map to (vx, vy, yaw_rate) by ``COMMANDS``: forward / backward
     +-``NOMINAL_SPEED`` = 0.06 m/s; turn_left / turn_right +-20 deg/s; marching and reflex stand
     still; LaR / LaL -+0.06 m/s sideways (y is left); the diagonals FDiR, BDiR, FDiL, BDiL
     0.05 m/s along both axes. ``info`` holds each term (``reward_linear``, ``reward_yaw``,
-    ``reward_ctrl`` = -ctrl_cost, ``reward_contact`` = -contact_cost; the reward is their sum in
-    this order), the velocities, ``power`` (sum |actuator force * velocity|, W),
-    ``positive_power`` (sum max(force * velocity, 0), W), the true ``ud`` and ``foot_contacts``
-    (the noise-free group, also when the observation leaves it out); the reset info adds the
-    episode's constants (``robot``, ``dt``, ``mass``, ``gravity``, ``action_names``,
-    ``leg_names``). The cost of transport is an episode figure:
-    ``amos_gym.rollout.metrics.cost_of_transport``.
+    ``reward_ctrl``, ``reward_contact``; the reward is their sum in this order), the velocities,
+    ``power`` (sum |actuator force * velocity|, W), ``positive_power`` (sum max(force *
+    velocity, 0), W), the true ``ud`` and ``foot_contacts`` (the noise-free group, also when the
+    observation leaves it out); the reset info adds the episode's constants (``robot``, ``dt``,
+    ``mass``, ``gravity``, ``action_names``, ``leg_names``). The cost of transport is an episode
+    figure: ``amos_gym.rollout.metrics.cost_of_transport``.
 
     ## Starting State
     The model's ``home`` keyframe (else ``qpos0``): trunk at the origin facing +x, servos holding
     the keyframe angles. Hinge angles get U(-s, s) noise and hinge velocities N(0, s^2), with
     s = ``reset_noise_scale``. ``command="random"`` draws a pattern from the reset RNG.
+    Reset options: ``env.reset(options={"heading": h, "position": (x, y)})`` rotates the trunk's
+    free joint about world z by ``h`` rad and moves it to (x, y) (z unchanged), each optional;
+    a heading that is not a finite number, a position that is not 2 finite numbers or an unknown
+    key raises ``ValueError`` (naming the key and the valid ones). No options: the default start.
 
     ## Episode End
     - Termination: the trunk is upside down (UD > 0.75), if ``terminate_when_upside_down``.
@@ -359,10 +401,13 @@ class AmosWalkEnv(AmosEnv):
     | `yaw_sigma`                  | 0.35        | rad/s, width of the yaw tracking kernel        |
     | `velocity_window`            | 1.0         | s, velocities averaged for tracking (0: 1 step)|
     | `include_command`            | True        | add the `command` observation group            |
+    | `reward_version`             | 1           | 1 (the -v1 ids) or 0 (the -v0 ids' reward)     |
+    | `min_swing`                  | 0.2         | s off the ground before a touchdown is a step  |
+    | `stepping_window`            | 3.0         | s within which a leg's last two steps count    |
     | `xml_file`                   | robot scene | MJCF scene (path, or a file name in assets/)   |
     | `frame_skip`                 | 8           | physics steps per control step (dt = 0.04 s)   |
-    | `ctrl_cost_weight`           | 0.005       | weight of `ctrl_cost`                          |
-    | `contact_cost_weight`        | 0.05        | weight of `contact_cost`                       |
+    | `ctrl_cost_weight`           | 0.005       | weight of the control cost (`reward_ctrl`)     |
+    | `contact_cost_weight`        | 0.05        | weight of the trunk contact (`reward_contact`) |
     | `reset_noise_scale`          | 0.01        | start-state noise s                            |
     | `sensor_noise`               | 0.0         | std of Gaussian noise on IR and UD             |
     | `servo_latency`              | 0           | control steps between an action and its effect |
@@ -404,8 +449,12 @@ class AmosWalkEnv(AmosEnv):
     camera of that name).
 
     ## Version History
-    * v0: initial version. Since 2026-12-16 the tracking terms use the velocities averaged over
-      ``velocity_window`` (1 s); before, the per-step ones (``velocity_window=0`` restores it).
+    * v1: reward v1, the tracking terms gated by the motion standing cannot show (the command's
+      motion, or stepping under a zero command): standing still earns nothing but its costs;
+      ``tracking_*`` and ``stepping`` in ``info``; reset options ``heading``, ``position``.
+    * v0: initial version (``reward_version=0``). Since 2026-12-16 the tracking terms use the
+      velocities averaged over ``velocity_window`` (1 s); before, the per-step ones
+      (``velocity_window=0`` restores it).
     """
 
     scenario_class = WalkScenario

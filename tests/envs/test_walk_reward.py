@@ -101,12 +101,35 @@ def test_v1_terms_follow_the_spec() -> None:
 
 @pytest.mark.parametrize("robot", ROBOTS)
 def test_v1_stepping_measure_of_the_marching_gait(robot: str) -> None:
-    """Under `marching` the gate is the stepping measure: every leg steps within 2 s."""
+    """Under `marching` the gate is the stepping measure: every leg steps twice within 3 s."""
     ep = _episode(f"Amos{robot.upper()}-v1", "marching", steps=250, command="marching")
     s = np.array([float(info["stepping"]) for _, info in ep])
-    assert np.all(s[:1] == 0.0)
-    assert s[75:].mean() > 0.95  # after the first 3 s
+    assert s[0] == 0.0
+    assert s[75:].min() == 1.0  # after the first 3 s
     assert all(info["tracking_gate"] == info["stepping"] for _, info in ep)
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_v1_standing_and_the_zero_action_never_step(robot: str) -> None:
+    """The zero action's one settling lift after reset is no step (one, not two, in 3 s)."""
+    env_id = f"Amos{robot.upper()}-v1"
+    for seed in range(4):
+        for pattern in (None, "zero"):
+            env = gym.make(env_id, command="marching")
+            obs, _ = env.reset(seed=seed)
+            stand = StandPolicy(env)
+            for _ in range(150):
+                a = stand.predict(obs)[0] if pattern is None else np.zeros(len(stand.action))
+                obs, _, _, _, info = env.step(a)
+                assert info["stepping"] == 0.0 and info["reward_linear"] == 0.0
+            env.close()
+
+
+def test_stepping_arguments_are_validated() -> None:
+    for name in ("min_swing", "stepping_window"):
+        for bad in (0.0, -1.0, float("nan"), "2"):
+            with pytest.raises(ValueError, match=f"{name} must be a finite number of seconds"):
+                gym.make("AmosWD06-v1", **{name: bad})
 
 
 def test_v0_is_the_old_formula() -> None:
