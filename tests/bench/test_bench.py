@@ -32,7 +32,9 @@ def test_zoo_files_parse_for_every_benchmark_env(name: str, algo: str) -> None:
     cfg = load_config(REPO / "configs" / "bench.yaml")
     for t in cfg["tasks"].values():
         hp = zoo.load(RL / f"{name}.yml", algo, t["env_id"])
-        assert hp.policy == "MlpPolicy" and hp.n_timesteps == 100_000 and hp.n_envs == 4
+        assert hp.policy == "MlpPolicy" and hp.n_envs == (4 if algo == "sac" else 16)
+        if algo == "ppo":  # the rollout of the zoo's MuJoCo PPO: 2048 steps per update
+            assert hp.n_envs * hp.kwargs["n_steps"] == 2048
         assert "policy_kwargs" in hp.kwargs and isinstance(hp.kwargs["policy_kwargs"], dict)
         # every other key is an argument of the SB3 constructor
         import inspect
@@ -72,12 +74,12 @@ def test_bench_configs_profiles_and_errors(tmp_path: Path) -> None:
     quick = load_config(REPO / "configs" / "bench_quick.yaml")
     full = load_config(REPO / "configs" / "bench_quick.yaml", "full")
     assert quick["profile"] == "quick" and full["profile"] == "full"
-    assert quick["budget"] < full["budget"] <= 300_000
+    assert quick["budget"] < full["budget"]
     assert quick["tasks"]["wd06_obstacles"]["seconds"] < full["tasks"]["wd06_obstacles"]["seconds"]
     assert set(full["conditions"]) == {"sensor_noise", "servo_latency", "floor_friction",
                                        "trunk_mass_scale"}  # fmt: skip
     assert full["tasks"]["wd06_obstacles"]["env_kwargs"] == {"sensor_noise": 0.05}
-    assert full["evaluation"]["episodes"] >= 10 and len(full["train_seeds"]) >= 3
+    assert full["evaluation"]["episodes"] >= 10 and len(full["train_seeds"]) >= 5
     base = yaml.safe_load((REPO / "configs" / "bench.yaml").read_text())
     root = REPO / "configs"
     for patch, msg in [
@@ -91,7 +93,7 @@ def test_bench_configs_profiles_and_errors(tmp_path: Path) -> None:
         ({"tasks": {"t": {"env_id": "AmosWD09-v0"}}}, "tasks.t.env_id: unknown id"),
         (
             {"tasks": {"t": {"env_id": "AmosWD06-v0", "controler": "x"}}},
-            r"tasks.t.controler: unknown key \(valid: env_id, seconds, controller, ",
+            r"tasks.t.controler: unknown key \(valid: env_id, seconds, eval_seconds, controller, ",
         ),
         (
             {"tasks": {"t": {"env_id": "AmosWD06-v0", "env_kwargs": {"sensor_nosie": 0.1}}}},
@@ -100,7 +102,7 @@ def test_bench_configs_profiles_and_errors(tmp_path: Path) -> None:
         ),
         (
             {"profiles": {"full": {"evaluation": {"episods": 3}}}},
-            r"profiles.full.evaluation.episods: unknown key \(valid: episodes, seed, arena_seed\)",
+            r"profiles.full.evaluation.episods: unknown key \(valid: episodes, seed, arena_seed, ",
         ),
         ({"conditions": {"gravity": [1.0]}}, "unknown argument 'gravity'"),
         (
@@ -264,7 +266,7 @@ def test_residual_correction_is_bounded_and_batch_equals_the_wrapper() -> None:
 def test_sb3_training_resumes_from_its_checkpoint(tmp_path: Path, monkeypatch) -> None:
     section = {"n_timesteps": 1, "policy": "MlpPolicy", "n_envs": 2, "normalize": True,
                "n_steps": 64, "batch_size": 64, "n_epochs": 1}  # fmt: skip
-    hp = zoo.parse(section, "ppo", "AmosWD06-v0")
+    hp = zoo.parse(section, "ppo", "AmosWD06-v1")
     calls = {"n": 0}
     real = agents._checkpoint
 
@@ -293,7 +295,7 @@ def test_sb3_training_resumes_from_its_checkpoint(tmp_path: Path, monkeypatch) -
     with open(tmp_path / "vecnormalize.pkl", "rb") as f:  # the statistics went on after resume
         assert pickle.load(f).obs_rms.count >= 512
     # the trained agent, with its saved normalisation, as a batched policy
-    task = Task("AmosWD06-v0", 1.0, "forward", "episode_return")
+    task = Task("AmosWD06-v1", 1.0, "forward", "episode_return")
     ev = evaluate_policy(task, lambda rows: agents.batch_policy(tmp_path, hp, rows), [1, 2])
     assert ev.metrics["duration"].tolist() == [[1.0, 1.0]]
     single = run_episode(task.make_env(), agents.load_agent(tmp_path, hp), seed=1)
@@ -305,17 +307,19 @@ TINY = """
 name: tiny
 workers: 1
 budget: 600
+snapshots: [300]
 checkpoint_every: 300
 train_seeds: [0, 1]
 evaluation: {episodes: 2, seed: 900, arena_seed: 950}
 conditions: {servo_latency: [2]}
 tasks:
   walk:
-    env_id: AmosWD06-v0
+    env_id: AmosWD06-v1
     seconds: 2.0
     controller: forward
     paper: {speed: 0.065}
 contenders:
+  stand: {kind: stand}
   paper: {kind: paper}
   cmaes: {kind: cmaes, popsize: 2}
   ppo: {kind: ppo, hyperparams: RL/ppo.yml, override: {n_envs: 1, n_steps: 100, batch_size: 50}}
@@ -333,9 +337,15 @@ def test_amos_bench_end_to_end_and_resume(tmp_path: Path) -> None:
     res = json.loads((out / "results.json").read_text())
     assert res["complete"] and res["format"] == "amos-gym/bench" and res["machine"]["cores"]
     walk = res["results"]["walk"]
-    assert set(walk) == {"paper", "cmaes", "ppo"}
+    assert set(walk) == {"stand", "paper", "cmaes", "ppo"}
     assert walk["ppo"]["training"]["env_steps"][0] == 600  # 6 rollouts of 100
-    assert 0 < walk["cmaes"]["training"]["env_steps"][0] <= 600  # budget // per generation
+    # evolution: until the generation (2 candidates x 2 seeds + 1 check, 50 steps) reaching 600
+    assert 600 <= walk["cmaes"]["training"]["env_steps"][0] < 600 + 5 * 50
+    for rec in res["jobs"]:  # every run kept and evaluated its snapshot at 300 steps
+        if rec["kind"] in ("cmaes", "ppo"):
+            (snap,) = rec["snapshots"]
+            assert snap["budget"] == 300 and 300 <= snap["env_steps"] < 600
+            assert len(snap["metrics"]["episode_return"]) == 2
     assert walk["paper"]["conditions"]["nominal"]["forward_velocity"][0] > 0.03
     assert set(walk["paper"]["conditions"]) == {"nominal", "servo_latency=2"}
     table = (out / "table.md").read_text()
@@ -359,8 +369,8 @@ def test_amos_bench_end_to_end_and_resume(tmp_path: Path) -> None:
 
 @pytest.mark.slow
 def test_shipped_quick_profile_runs_every_job(tmp_path: Path) -> None:
-    """``configs/bench_quick.yaml`` as shipped: every contender, task and seed finishes, with
-    the equal budget and the held-out protocol (about 5 minutes on 2 cores)."""
+    """``configs/bench_quick.yaml`` as shipped: every contender, task and seed finishes, uses
+    its whole budget, keeps its snapshots, and is evaluated on the held-out protocol."""
     from amos_gym.cli import main
 
     out = tmp_path / "quick"
@@ -369,18 +379,33 @@ def test_shipped_quick_profile_runs_every_job(tmp_path: Path) -> None:
     res = json.loads((out / "results.json").read_text())
     assert res["complete"] and not res["missing_jobs"]
     cfg = res["config"]
-    for task, entries in res["results"].items():
-        assert {"paper", "cmaes", "ens3", "ppo", "sac", "residual_ppo"} <= set(entries)
-        for name, e in entries.items():
-            if cfg["contenders"][name]["kind"] != "paper":
-                assert e["seeds"] == cfg["train_seeds"]
-                steps = e["training"]["env_steps"][0]
-                assert 0.5 * cfg["budget"] < steps <= 1.1 * cfg["budget"], (task, name, steps)
+    ev = cfg["evaluation"]
+    seeds = list(range(ev["seed"], ev["seed"] + ev["episodes"]))
     for rec in res["jobs"]:
+        c = cfg["contenders"][rec["contender"]]
         nominal = rec["conditions"]["nominal"]
-        assert nominal["seeds"] == list(range(10_000, 10_010))
+        assert nominal["seeds"] == seeds
+        if rec["seed"] is not None:  # trained: the whole budget, at most one update more
+            budget = c["budgets"][rec["task"]]
+            assert budget <= rec["training"]["env_steps"] <= 1.1 * budget + 4250, rec["task"]
+            assert [s["budget"] for s in rec["snapshots"]] == [
+                s for s in cfg["snapshots"] if s < budget
+            ]
         if rec["task"] == "wd06_obstacles":
-            assert nominal["arena_seeds"] == list(range(20_000, 20_010))
+            assert [o["arena_seed"] for o in nominal["options"]] == list(
+                range(ev["arena_seed"], ev["arena_seed"] + ev["episodes"])
+            )
+            assert max(nominal["metrics"]["duration"]) <= cfg["tasks"]["wd06_obstacles"][
+                "eval_seconds"
+            ]
+        if rec["task"] == "wd06_walk":
+            assert len({o["heading"] for o in nominal["options"]}) == len(seeds)
+            assert nominal["phases"] == seeds
+        assert "randomized" in rec["conditions"]
+    jobs = {(r["task"], r["contender"]) for r in res["jobs"]}
+    for name, c in cfg["contenders"].items():
+        assert {(t, name) for t in c["tasks"]} <= jobs
+    assert "statistics" in res and res["findings"]
 
 
 def test_amos_bench_command_errors_name_the_problem(tmp_path: Path, capsys) -> None:
