@@ -20,6 +20,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "train-np3": ("amos_gym.commands.train_np3", "train the NP3 XNOR network by backpropagation"),
     "evolve": ("amos_gym.commands.evolve", "evolve controller weights or structure (configs/)"),
     "bench": ("amos_gym.commands.bench", "the paper's controller vs evolution vs RL (configs/)"),
+    "show": ("amos_gym.commands.show", "draw a controller network (paper, params or best.json)"),
 }
 
 
