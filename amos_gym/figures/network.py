@@ -293,22 +293,46 @@ def _modules(nets: list[Network]) -> dict[str, list[str]]:
     return dict(sorted(out.items(), key=lambda kv: (module_rank(kv[0]), kv[0])))
 
 
-def layout(net: Network, start: Network | None = None) -> dict[str, tuple[float, float]]:
-    """Neuron -> (x, y): networkx's ``multipartite_layout`` with the module as the layer (the
-    columns in :data:`MODULE_ORDER`), the neurons of ``start`` missing from ``net`` (the
-    removed ones) in their place. Neighbouring neurons of a column are 1 apart, columns
-    :data:`COLUMN_GAP`; y grows upwards, so a column reads top-down in the network's order."""
+def to_networkx(net: Network, params: ParameterSet | None = None, start: Network | None = None):
+    """``net`` as a networkx ``DiGraph``: nodes with ``module``, ``transfer`` and ``layer`` (the
+    column, :func:`module_rank` order), edges with ``weight`` (the number the controller runs
+    with). With ``start``, its neurons and synapses missing from ``net`` are in the graph too,
+    with ``removed=True`` (every other node and edge has ``removed=False``)."""
     import networkx as nx
 
-    modules = _modules([start, net] if start is not None else [net])
-    g = nx.Graph()
-    layers = {}
-    for i, names in enumerate(modules.values()):
-        g.add_nodes_from(names)
-        layers[i] = names
+    g = nx.DiGraph()
+    nets = [start, net] if start is not None else [net]
+    every = {**(start.neurons if start is not None else {}), **net.neurons}
+    for layer, names in enumerate(_modules(nets).values()):
+        for n in names:
+            nrn = every[n]
+            g.add_node(n, module=nrn.module, transfer=nrn.transfer, layer=layer,
+                       removed=n not in net.neurons)  # fmt: skip
+    for k, w in synapse_weights(net, params).items():
+        g.add_edge(*k, weight=w, removed=False)
+    if start is not None:
+        for k, w in synapse_weights(start, params).items():
+            if k not in net.synapses:
+                g.add_edge(*k, weight=w, removed=True)
+    return g
+
+
+def layout(net: Network, start: Network | None = None) -> dict[str, tuple[float, float]]:
+    """Neuron -> (x, y): networkx's ``multipartite_layout`` of :func:`to_networkx` with its
+    ``layer`` (the module's column, in :data:`MODULE_ORDER`) as the layers; the neurons of
+    ``start`` missing from ``net`` (the removed ones) in their place. Neighbouring neurons of a
+    column are 1 apart, columns :data:`COLUMN_GAP`; y grows upwards, so a column reads top-down
+    in the network's order."""
+    import networkx as nx
+
+    g = to_networkx(net, start=start)
+    # the layers as lists in the graph's order (a string subset_key groups them into sets)
+    layers: dict[int, list[str]] = {}
+    for n, layer in g.nodes(data="layer"):
+        layers.setdefault(layer, []).append(n)
     pos = nx.multipartite_layout(g, subset_key=layers, align="vertical")
     xy = np.array([pos[n] for n in g.nodes])
-    # undo networkx's scaling to [-1, 1]: layer i sits at x = (i - c) * s
+    # undo networkx's scaling to [-1, 1] (the same factor on both axes)
     xs = np.unique(np.round(xy[:, 0], 9))
     step = float(np.diff(xs).min()) if len(xs) > 1 else 1.0
     if len(xs) == 1:  # one column: the neuron spacing is the y step
@@ -520,4 +544,5 @@ __all__ = [
     "save",
     "start_network",
     "synapse_weights",
+    "to_networkx",
 ]

@@ -202,6 +202,11 @@ def test_an_ens3_best_json_draws_with_the_changes_marked(tmp_path: Path) -> None
     path, start, evolved = _ens3_file(tmp_path)
     less = evolved.copy()
     less.remove_neuron("VRN_R.h4")
+    g = V.to_networkx(less, start=start)  # the graph the layout is made from
+    assert g.nodes["VRN_R.h4"]["removed"] and not g.nodes["ens3.n0"]["removed"]
+    assert g.nodes["ens3.n0"]["module"] == "np3" and g.nodes["ens3.n0"]["transfer"] == "tanh"
+    assert g.edges["NP3", "I2"]["removed"] and g.edges["IR_L2", "ens3.n0"]["weight"] == -1.5
+    assert g.nodes["ens3.n0"]["layer"] == g.nodes["NP3"]["layer"] < g.nodes["I1"]["layer"]
     fig = V.draw_network(less, start=start)
     art = _artists(fig)
     pos = V.layout(less, start)
