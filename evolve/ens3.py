@@ -80,6 +80,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
 
 from amos_gym.config import PathError
+from amos_gym.neural.emptied import empty_modules, module_outputs, resting_outputs
 from amos_gym.neural.graph import Network, Ref
 from amos_gym.neural.params import ParameterSet
 from evolve.strategies import EvolveConfig, Problem, Strategy, StrategySettings, register
@@ -224,64 +225,6 @@ class ENS3Settings(ENS3Config, StrategySettings):
     name: Literal["ens3"] = "ens3"
 
 
-def empty_modules(
-    net: Network, modules: Iterable[str], outputs: Mapping[str, float] | None = None
-) -> Network:
-    """A copy of ``net`` whose ``modules`` keep only their outputs: the neurons that feed a
-    neuron of another module (e.g. NP4.o1 -> I5), with no incoming synapses and bias 0, or,
-    with ``outputs`` (name -> value, e.g. :func:`resting_outputs`), the bias whose output is that
-    value; every other neuron of those modules goes. ENS3 then grows the modules from
-    nothing."""
-    modules = [modules] if isinstance(modules, str) else list(modules)
-    out = net.copy()
-    inside = {n.name for n in out.neurons.values() if n.module in modules}
-    keep = {s.pre for s in out.synapses.values() if s.pre in inside and s.post not in inside}
-    for name in sorted(inside - keep):
-        out.remove_neuron(name)
-    for key in [k for k in out.synapses if k[1] in keep]:
-        out.remove_synapse(*key)
-    for name in keep:
-        transfer = out.neurons[name].transfer
-        bias = 0.0 if outputs is None else _bias_for(transfer, float(outputs[name]))
-        out.set_transfer(name, transfer, bias=bias)
-    return out
-
-
-def _outputs_of(net: Network, modules: Iterable[str]) -> list[str]:
-    """The neurons of ``modules`` that feed a neuron of another module."""
-    modules = [modules] if isinstance(modules, str) else list(modules)
-    inside = {n.name for n in net.neurons.values() if n.module in modules}
-    return sorted(
-        {s.pre for s in net.synapses.values() if s.pre in inside and s.post not in inside}
-    )
-
-
-def _bias_for(transfer: str, value: float) -> float:
-    """The bias of a neuron without inputs whose output is ``value``."""
-    if transfer == "tanh":
-        return float(np.arctanh(np.clip(value, -1 + 1e-12, 1 - 1e-12)))
-    if transfer == "sigmoid":
-        v = float(np.clip(value, 1e-12, 1 - 1e-12))
-        return float(np.log(v / (1 - v)))
-    return value
-
-
-def resting_outputs(
-    legs: int, names: Iterable[str], params: Any = None, steps: int = 250
-) -> dict[str, float]:
-    """The outputs of the neurons ``names`` of the paper's sensor-driven network after ``steps``
-    control steps with every sensor at 0 (nothing sensed, upright): what emptied modules hold
-    with ``search.empty_outputs: rest``, so that the start network walks as the paper's
-    controller does in the open."""
-    from amos_gym.neural.controllers import SENSOR_NAMES, SensorDrivenController
-
-    ctrl = SensorDrivenController(legs, params=params)
-    zero = np.zeros(len(SENSOR_NAMES))
-    for _ in range(steps):
-        ctrl.step(zero)
-    return {n: float(ctrl.signal(n)[0]) for n in names}
-
-
 # -- the strategy ------------------------------------------------------------------------------
 @register
 class ENS3(Strategy):
@@ -356,7 +299,7 @@ class ENS3(Strategy):
         net, _ = build_network(n_legs, sensor_driven=True)
         outputs = None
         if problem.search.empty and problem.search.empty_outputs == "rest":
-            outputs = resting_outputs(n_legs, _outputs_of(net, problem.search.empty),
+            outputs = resting_outputs(n_legs, module_outputs(net, problem.search.empty),
                                       problem.base)  # fmt: skip
         net = empty_modules(net, problem.search.empty, outputs)
         frozen = problem.search.frozen

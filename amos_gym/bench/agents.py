@@ -154,9 +154,7 @@ def _snapshot(model: Any, venv: Any, d: Path, budget: int, wall: float, cpu: flo
     write_json(d / "state.json", state)
 
 
-def _checkpoint(
-    model: Any, venv: Any, ck: Path, wall: float, cpu: float, segments: int
-) -> None:
+def _checkpoint(model: Any, venv: Any, ck: Path, wall: float, cpu: float, segments: int) -> None:
     """The model, buffer and statistics, each written then renamed; state.json last."""
     from stable_baselines3.common.vec_env import VecNormalize
 

@@ -139,7 +139,7 @@ def start_network(best: Best, path: str | Path | None = None) -> tuple[Network, 
             empty = (load_yaml(cfg).get("search") or {}).get("empty")
     if not empty:
         return net, "the paper's sensor-driven network"
-    from evolve.ens3 import empty_modules
+    from amos_gym.neural.emptied import empty_modules
 
     empty = [empty] if isinstance(empty, str) else list(empty)
     return empty_modules(net, empty), f"the paper's sensor-driven network, {'/'.join(empty)} empty"

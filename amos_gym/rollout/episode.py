@@ -58,9 +58,9 @@ def run_episode(
     ``schedule`` switches the patterns of a locomotion policy (``[(step, pattern), ...]``, as in
     Figs. 12-16); ``video`` writes the frames of ``env.render()`` (``render_mode="rgb_array"``)
     to a file, every ``video_every``-th step (the frame rate scaled to match);
-    ``phase`` seeds the CPG's start (``policy.reset(seed=phase)``, as :func:`~amos_gym.rollout.
-    evaluate`'s ``phases``); ``observations`` records the observation groups; a policy whose controller has
-    ``preprocessing()`` (the sensor-driven one) has its NP1..NP4 and I1..I5 signals recorded.
+    ``phase`` seeds the CPG's start (``policy.reset(seed=phase)``, as the ``phases`` of
+    :func:`~amos_gym.rollout.evaluate`); ``observations`` records the observation groups; a
+    policy whose controller has ``preprocessing()`` (the sensor-driven one) has its NP1..NP4 and I1..I5 signals recorded.
     """
     check_reach(env, policy)
     obs, info = env.reset(seed=seed, options=dict(options) if options else None)

@@ -7,7 +7,7 @@ AmosWD06-v1: &walk
   policy: MlpPolicy
   n_envs: 4
   learning_starts: 5000
-  buffer_size: 1000000
+  buffer_size: 100000     # every transition of a 100k run
   batch_size: 256
   train_freq: 1
   gradient_steps: 4

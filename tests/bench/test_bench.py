@@ -395,9 +395,10 @@ def test_shipped_quick_profile_runs_every_job(tmp_path: Path) -> None:
             assert [o["arena_seed"] for o in nominal["options"]] == list(
                 range(ev["arena_seed"], ev["arena_seed"] + ev["episodes"])
             )
-            assert max(nominal["metrics"]["duration"]) <= cfg["tasks"]["wd06_obstacles"][
-                "eval_seconds"
-            ]
+            assert (
+                max(nominal["metrics"]["duration"])
+                <= cfg["tasks"]["wd06_obstacles"]["eval_seconds"]
+            )
         if rec["task"] == "wd06_walk":
             assert len({o["heading"] for o in nominal["options"]}) == len(seeds)
             assert nominal["phases"] == seeds
@@ -427,7 +428,7 @@ def test_amos_bench_command_errors_name_the_problem(tmp_path: Path, capsys) -> N
     (tmp_path / "kw.yaml").write_text(yaml.safe_dump(bad_kw))
     assert main(["bench", str(tmp_path / "kw.yaml"), "--out", str(tmp_path / "kw")]) == 2
     err = capsys.readouterr().err
-    assert "tasks.walk.env_kwargs: AmosWD06-v0 has no argument 'servo_latncy'" in err
+    assert "tasks.walk.env_kwargs: AmosWD06-v1 has no argument 'servo_latncy'" in err
     assert "did you mean 'servo_latency'" in err and "valid: robot, " in err
     assert not (tmp_path / "kw").exists()
     (tmp_path / "bad.yaml").write_text("name: x\nbudget: -5\n")

@@ -62,7 +62,7 @@ def test_env_seeds_are_disjoint_across_runs_and_from_the_heldout_ones() -> None:
         used = cfg["evaluation"]["seeds"] + cfg["evaluation"]["heldout_seeds"]
         assert all(x in env_seeds(s) for x in used) and not set(used) & heldout_seeds
     # RL: rows seeded env_seed + 10_000 * segment + i stay inside the range
-    assert 100 * 10_000 + 64 < SEED_STRIDE
+    assert 99 * 10_000 + 64 < SEED_STRIDE  # up to 99 resumed segments of 64 rows
 
 
 def test_walking_episodes_start_at_seeded_headings_and_phases() -> None:

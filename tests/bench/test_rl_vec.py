@@ -21,12 +21,17 @@ from tests import REPO
 pytest.importorskip("stable_baselines3")
 
 RL = REPO / "configs" / "rl"
-ENV = "AmosWD06-v0"
+ENV = "AmosWD06-v1"
+#: The zoo's MuJoCo PPO on 4 envs and SAC at one update per 4 transitions (the shipped files
+#: use other n_envs; these tests are about the scaling, not the files).
+PPO = {"n_timesteps": 1, "policy": "MlpPolicy", "n_envs": 4, "n_steps": 512, "batch_size": 64}
+SAC = {"n_timesteps": 1, "policy": "MlpPolicy", "n_envs": 4, "learning_starts": 5000,
+       "buffer_size": 300000, "train_freq": 1, "gradient_steps": 1}  # fmt: skip
 
 
 # ------------------------------------------------------------------------- scale_to_envs
 def test_scale_to_envs_keeps_the_rollout_of_ppo() -> None:
-    hp = zoo.load(RL / "ppo.yml", "ppo", ENV)
+    hp = zoo.parse(PPO, "ppo", ENV)
     assert (hp.n_envs, hp.kwargs["n_steps"]) == (4, 512)
     assert zoo.scale_to_envs(hp, 4) is hp
     for n, steps in ((16, 128), (8, 256), (1, 2048), (2, 1024)):
@@ -44,7 +49,7 @@ def test_scale_to_envs_keeps_the_rollout_of_ppo() -> None:
 
 
 def test_scale_to_envs_keeps_sacs_updates_per_transition() -> None:
-    hp = zoo.load(RL / "sac.yml", "sac", ENV)
+    hp = zoo.parse(SAC, "sac", ENV)
     assert (hp.n_envs, hp.kwargs["train_freq"], hp.kwargs["gradient_steps"]) == (4, 1, 1)
 
     def per_transition(h: zoo.Hyperparams) -> float:
@@ -69,22 +74,25 @@ def test_scale_to_envs_keeps_sacs_updates_per_transition() -> None:
 
 
 def test_an_n_envs_override_rescales_the_contenders_file() -> None:
+    walk = {"budgets": {"walk": 4096}}
     cfg = {
         "budget": 4096,
         "tasks": {"walk": {"env_id": ENV}},
         "contenders": {
-            "ppo": {"hyperparams": str(RL / "ppo.yml"), "override": {"n_envs": 16}},
-            "own": {"hyperparams": str(RL / "ppo.yml"), "override": {"n_envs": 2, "n_steps": 8}},
-            "sac": {"hyperparams": str(RL / "sac.yml"), "override": {"n_envs": 16}},
+            "ppo": {"hyperparams": str(RL / "ppo.yml"), "override": {"n_envs": 4}, **walk},
+            "own": {"hyperparams": str(RL / "ppo.yml"), "override": {"n_envs": 2, "n_steps": 8},
+                    **walk},  # fmt: skip
+            "sac": {"hyperparams": str(RL / "sac.yml"), "override": {"n_envs": 16}, **walk},
         },
     }
     job = SimpleNamespace(task="walk", contender="ppo")
     hp = KINDS["ppo"].hyperparams(cfg, job)
-    assert (hp.n_envs, hp.kwargs["n_steps"], hp.n_timesteps) == (16, 128, 4096)
+    assert (hp.n_envs, hp.kwargs["n_steps"], hp.n_timesteps) == (4, 512, 4096)  # 16 x 128
     own = KINDS["ppo"].hyperparams(cfg, SimpleNamespace(task="walk", contender="own"))
     assert (own.n_envs, own.kwargs["n_steps"]) == (2, 8)  # the override's own n_steps wins
     sac = KINDS["sac"].hyperparams(cfg, SimpleNamespace(task="walk", contender="sac"))
-    assert (sac.n_envs, sac.kwargs["gradient_steps"], sac.kwargs["train_freq"]) == (16, 4, 1)
+    # the file's one update per transition (4 envs, gradient_steps 4) on 16 envs
+    assert (sac.n_envs, sac.kwargs["gradient_steps"], sac.kwargs["train_freq"]) == (16, 16, 1)
 
 
 def test_a_config_whose_n_envs_does_not_divide_the_rollout_is_refused() -> None:

@@ -12,10 +12,10 @@ import pytest
 
 import amos_gym  # noqa: F401
 from amos_gym.neural import build_network
+from amos_gym.neural.emptied import empty_modules, module_outputs, resting_outputs
 from amos_gym.rollout import Task, evaluate
 from evolve.api import evolve
 from evolve.config import resolve
-from evolve.ens3 import _outputs_of, empty_modules, resting_outputs
 from evolve.run import Run
 
 TINY = {
@@ -84,7 +84,7 @@ def test_emptied_modules_holding_their_rest_outputs_walk() -> None:
     """NP3/NP4 emptied with ``empty_outputs: rest`` walk as the paper's network does in the
     open; emptied to zero they do not (the old ENS3 start on obstacles)."""
     net, _ = build_network(6, sensor_driven=True)
-    names = _outputs_of(net, ["np3", "np4"])
+    names = module_outputs(net, ["np3", "np4"])
     assert "NP4.o1" in names
     rest = resting_outputs(6, names)
     assert rest["NP4.o1"] < -0.99  # NP4's hysteresis rests low with nothing sensed
