@@ -7,7 +7,7 @@ docs_dir: docs
 site_dir: site
 strict: true
 exclude_docs: |
-  _griffe/
+  _tools/
 validation:
   links:
     absolute_links: warn
@@ -47,7 +47,7 @@ plugins:
           options:
             docstring_style: google
             extensions:
-              - docs/_griffe/rst_roles.py:RstRoles
+              - docs/_tools/rst_roles.py:RstRoles
             show_source: false
             show_root_heading: true
             show_root_full_path: true

@@ -1,5 +1,6 @@
 """The documentation site (``mkdocs.yml``): it builds in strict mode when MkDocs is installed
-(``pip install -e ".[docs]"``; skipped otherwise), its API pages hold no raw Sphinx roles, the
+(``pip install -e ".[docs]"``; skipped otherwise), its API pages hold no raw Sphinx roles and
+list every module of their packages, the env ids page is the generated one, the
 getting-started page carries the README's two commands as they are, and the Griffe extension
 that turns the docstrings' reST into Markdown does what it says."""
 
@@ -26,14 +27,49 @@ def test_getting_started_has_the_readme_commands() -> None:
     assert f"```bash\n{readme.group(1)}```" in page
 
 
-def _rst_roles():
-    pytest.importorskip("griffe")
-    spec = importlib.util.spec_from_file_location(
-        "rst_roles", REPO / "docs" / "_griffe" / "rst_roles.py"
-    )
+#: API reference page -> package; each page renders every public module of its package.
+API_PAGES = {
+    "envs": "amos_gym.envs",
+    "neural": "amos_gym.neural",
+    "control": "amos_gym.control",
+    "rollout": "amos_gym.rollout",
+    "bench": "amos_gym.bench",
+    "evolve": "evolve",
+}
+
+
+def test_api_pages_cover_every_module() -> None:
+    """A module added to one of the packages needs its line on the package's API page."""
+    for page, package in API_PAGES.items():
+        text = (REPO / "docs" / "api" / f"{page}.md").read_text()
+        listed = set(re.findall(r"^::: (\S+)", text, flags=re.MULTILINE))
+        folder = REPO.joinpath(*package.split("."))
+        modules = {package} | {
+            f"{package}.{p.stem}" for p in folder.glob("*.py") if not p.stem.startswith("_")
+        }
+        missing = sorted(modules - listed)
+        assert not missing, f"docs/api/{page}.md: add " + ", ".join(f"'::: {m}'" for m in missing)
+        assert listed <= modules, f"docs/api/{page}.md lists {sorted(listed - modules)}"
+
+
+def _tool(name: str):
+    spec = importlib.util.spec_from_file_location(name, REPO / "docs" / "_tools" / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
+
+
+def test_envs_page_is_generated() -> None:
+    """docs/envs.md is what ``python docs/_tools/envs_page.py`` writes (ids, classes, steps)."""
+    expected = _tool("envs_page").render()
+    assert (REPO / "docs" / "envs.md").read_text() == expected, (
+        "docs/envs.md is stale: python docs/_tools/envs_page.py"
+    )
+
+
+def _rst_roles():
+    pytest.importorskip("griffe")
+    return _tool("rst_roles")
 
 
 def test_rst_roles_become_markdown() -> None:
@@ -69,7 +105,7 @@ def test_site_builds_in_strict_mode(tmp_path) -> None:
     seconds = time.perf_counter() - t0
     assert proc.returncode == 0, proc.stderr[-4000:]
     assert "WARNING" not in proc.stderr, proc.stderr[-4000:]
-    for page in ("envs", "neural", "control", "rollout", "bench", "evolve"):
+    for page in API_PAGES:
         html = (site / "api" / page / "index.html").read_text()
         assert 'class="doc doc-heading"' in html
         assert not re.search(r":(func|class|mod|meth|data|attr):<code>", html), page
