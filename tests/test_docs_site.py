@@ -87,6 +87,23 @@ def test_rst_roles_become_markdown() -> None:
     )
 
 
+def test_rst_roles_link_what_the_site_renders() -> None:
+    """A role whose target the site renders becomes an autorefs link; others stay code."""
+    griffe = pytest.importorskip("griffe")
+    roles = _rst_roles()
+    loader = griffe.GriffeLoader(search_paths=[str(REPO)])
+    rollout = loader.load("amos_gym")["rollout"]
+    assert roles.markdown(":func:`evaluate`", rollout) == (
+        "[`evaluate`][amos_gym.rollout.evaluate.evaluate]"
+    )
+    assert roles.markdown(":class:`~amos_gym.neural.graph.Network`", rollout) == (
+        "[`Network`][amos_gym.neural.graph.Network]"
+    )
+    # amos_gym.contract is not in the API reference; a private name is never rendered
+    assert roles.markdown(":mod:`amos_gym.contract`", rollout) == "`amos_gym.contract`"
+    assert roles.markdown(":func:`_columns`", rollout["evaluate"]) == "`_columns`"
+
+
 def test_site_builds_in_strict_mode(tmp_path) -> None:
     for module in ("mkdocs", "material", "mkdocstrings", "mkdocstrings_handlers.python"):
         pytest.importorskip(module)

@@ -76,8 +76,10 @@ def render() -> str:
 
     dt = 1.0 / CONTROL_HZ
     ids = env_ids()
-    groups = {task: [i for i in ids if gym.spec(i).entry_point == ep] for task, (ep, _, _) in
-              TASKS.items()}
+    groups = {
+        task: [i for i in ids if gym.spec(i).entry_point == ep]
+        for task, (ep, _, _) in TASKS.items()
+    }
     rows, sections = [], []
     for task, (entry_point, vector_entry_point, steps) in TASKS.items():
         cls, path = _object(entry_point)
@@ -90,8 +92,7 @@ def render() -> str:
             f"| [`{vector}`][{vector_path}] | {steps} | {steps * dt:g} |"
         )
         sections.append(
-            SECTION.format(cls=cls.__name__, ids=names, path=path, steps=steps,
-                           seconds=steps * dt)
+            SECTION.format(cls=cls.__name__, ids=names, path=path, steps=steps, seconds=steps * dt)
         )
     walk = groups[next(iter(TASKS))][0]
     obstacles = next(i for i in ids if "Obstacles" in i and "WD08" in i)
