@@ -78,6 +78,8 @@ nav:
   - Design:
       - Architecture: architecture.md
       - Contract: contract.md
+  - Export (ONNX, C): export.md
+  - Changelog: changelog.md
   - How-to:
       - Evolution on a Ray cluster: howto/ray.md
   - API reference:
@@ -86,4 +88,6 @@ nav:
       - amos_gym.control: api/control.md
       - amos_gym.rollout: api/rollout.md
       - amos_gym.bench: api/bench.md
+      - amos_gym.export: api/export.md
+      - amos_gym.figures: api/figures.md
       - evolve: api/evolve.md

@@ -34,6 +34,8 @@ API_PAGES = {
     "control": "amos_gym.control",
     "rollout": "amos_gym.rollout",
     "bench": "amos_gym.bench",
+    "export": "amos_gym.export",
+    "figures": "amos_gym.figures",
     "evolve": "evolve",
 }
 

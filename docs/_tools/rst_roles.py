@@ -34,6 +34,8 @@ DOCUMENTED = (
     "amos_gym.control",
     "amos_gym.rollout",
     "amos_gym.bench",
+    "amos_gym.export",
+    "amos_gym.figures",
     "evolve",
 )
 #: Members of a package's ``__init__`` that its page renders (the others show no members).
