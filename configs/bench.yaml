@@ -4,8 +4,13 @@
 #   amos bench configs/bench.yaml --out docs/benchmark/full      (profile full: hours, resumable)
 #   amos bench configs/bench_quick.yaml --out runs/bench_quick   (profile quick: minutes)
 #   amos bench --resume docs/benchmark/full                      (continue a stopped run)
-# Wall time of the full profile, estimated before it started from the rates measured by
-# benchmarks/bench_rates.py (see ESTIMATE below): about ESTIMATE_CORE_HOURS core-hours.
+# Wall time of the full profile, estimated before it started from the env steps per CPU second
+# that `python benchmarks/bench_rates.py configs/bench.yaml` measured for every contender and
+# task (20k-step runs; 2026-12-18, on the 2-vCPU AMD EPYC VM while other jobs shared it, so an
+# upper bound): training 15.0 core-hours (PPO 620-920 steps/s, residual PPO 820-970, CMA-ES
+# 1,500-2,150, ENS3 1,070-2,140, SAC at one update per step 80) and held-out evaluation 2.3,
+# 118 jobs: about 17 core-hours, 8.6 hours on 2 workers. It runs over several sessions with
+# --resume; each finished job's eval record is committed as it completes.
 name: bench
 profile: full
 workers: 2
