@@ -31,10 +31,18 @@ DESIGN = """\
   its dotted path and the valid keys. A stopped run continues with `amos bench --resume DIR`,
   the command that Ctrl-C prints.
 - Evolution (`cmaes`, `ens3`) runs through `evolve.api.evolve` (what `amos evolve` runs) and
-  maximises the task return over its training episodes, as RL does; its runs fit whole
-  generations in the budget, each generation ending with its best candidate on a held-out
-  seed of its own. CMA-ES starts from the paper's values; ENS3 grows and prunes the network's
-  structure.
+  maximises the task return over its training episodes, as RL does; a run ends with the
+  generation whose env steps reach its budget (the whole budget is used), each generation
+  ending with its best candidate on a check seed of its own. CMA-ES starts from the paper's
+  values; ENS3 grows and prunes the network's structure, on obstacles from NP3/NP4 emptied to
+  their resting outputs (`search.empty_outputs: rest`), a network that walks.
+- Every training run keeps its controller at the config's snapshots (RL: the model after the
+  first update that reached the snapshot's env steps; evolution: the best after the first
+  generation that reached them), and each snapshot is evaluated on the same held-out episodes
+  as the final controller.
+- No contender had a hyperparameter search: the RL files are the zoo's MuJoCo-style settings,
+  untuned for these robots, and evolution runs with its defaults (popsize 8, CMA-ES's sigma0
+  0.15).
 - The learners (`ppo`, `sac`, `residual`) are SB3 `MlpPolicy` agents with hyperparameters in the
   RL Zoo's format (`configs/rl/`; `rl_zoo3` reads the same files), trained on the batched vector
   env (`amos_gym.envs.sb3.make_sb3_vec_env`, SB3's `VecMonitor` for the learning curves,
@@ -42,11 +50,18 @@ DESIGN = """\
   controller: the action is the controller's output plus a learned, bounded correction
   (`amos_gym.bench.residual`). An override of `n_envs` rescales the file
   (`zoo.scale_to_envs`); the budget stays in env steps (transitions).
-- Training never sees the evaluation seeds or arenas: RL trains on env seeds drawn from its
-  training seed, evolution on episode seeds drawn from its training seed, and the obstacle
-  arenas of the evaluation are held out.
+- Training never sees the evaluation seeds, arenas or terrains: training seed k's runs draw
+  their env seeds from a range of their own, [1e6 (k + 1), 1e6 (k + 2)), disjoint from every
+  other seed's and from the held-out seeds below it (`tests/bench/test_protocol.py`); the
+  obstacle arenas of the evaluation are held out, and rough terrain is evaluated on the
+  terrains of the eval split, which no training seed can draw.
+- Held-out episodes differ in more than their start noise: walking episodes start at a heading
+  and a position drawn from the episode seed, and every controller's CPG starts at a phase
+  drawn from it (`policy.reset(seed=...)`); obstacle episodes each have their own arena.
 - Robustness: every contender is evaluated again under each condition, one env argument
-  changed at a time from the task's nominal value (what it was trained on).
+  changed at a time from the task's nominal value (what it was trained on), and under
+  `randomized`, where each episode draws its friction, masses and servo strength from ranges
+  that no contender trained on (`amos_gym.envs.randomize`).
 - Metrics (`amos_gym.rollout.metrics`): task return (the env's reward summed over the
   episode), mean forward speed, cost of transport (positive work over m g distance), falls (the
   UD reading past its threshold), collision events (contacts with an obstacle that start), stuck
