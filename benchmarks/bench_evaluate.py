@@ -1,6 +1,6 @@
 """Throughput of the evaluation floor against raw physics and against Gymnasium's vector envs.
 
-For WD06 walking (``AmosWD06-v0``, the locomotion controller) and the obstacle task
+For WD06 walking (``AmosWD06-v1``, the locomotion controller) and the obstacle task
 (``AmosWD06Obstacles-v0``, the sensor-driven controller, IR noise 0.05), in one run on one
 machine, B = 64 candidates x 1 seed:
 
@@ -39,7 +39,7 @@ from amos_gym.rollout.evaluate import make_policy, steps_of
 
 B = 64
 TASKS = {
-    "walking": Task("AmosWD06-v0", seconds=4.0, controller="forward"),
+    "walking": Task("AmosWD06-v1", seconds=4.0, controller="forward"),
     "obstacles": Task("AmosWD06Obstacles-v0", seconds=4.0, env_kwargs={"sensor_noise": 0.05}),
 }
 
@@ -292,7 +292,7 @@ def main() -> None:
             )
 
     print("\nper-row task scripts (loops over rows), us per row and step, 64 rows, 1 thread")
-    for env_id in ("AmosWD06-v0", "AmosWD06Obstacles-v0", "AmosWD06Escape-v0", "AmosWD06Reflex-v0"):
+    for env_id in ("AmosWD06-v1", "AmosWD06Obstacles-v0", "AmosWD06Escape-v0", "AmosWD06Reflex-v0"):
         c = script_cost(env_id)
         share = (c["script"] + c["reward"]) / c["physics"]
         print(

@@ -34,7 +34,7 @@ from evolve.run import Run, make_task
 CONFIG = {
     "name": "bench",
     "generations": 1000,
-    "task": {"env_id": "AmosWD06-v0", "seconds": 4.0, "controller": "forward"},
+    "task": {"env_id": "AmosWD06-v1", "seconds": 4.0, "controller": "forward"},
     "search": {"params": ["cpg"]},
     "strategy": {"name": "cmaes", "popsize": 16, "sigma0": 0.1},
     "evaluation": {"seeds": [0], "heldout_seeds": [1000], "chunk_size": 8},

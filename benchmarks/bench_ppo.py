@@ -1,6 +1,6 @@
 """SB3 PPO with the benchmark's settings: env steps per second of ``learn`` on each env floor.
 
-PPO as the benchmark trains it (``configs/rl/ppo.yml``'s ``AmosWD06-v0`` section: ``MlpPolicy``
+PPO as the benchmark trains it (``configs/rl/ppo.yml``'s ``AmosWD06-v1`` section: ``MlpPolicy``
 64x64, ``VecNormalize``, 2,048 steps per update, batch 64, 10 epochs, ``n_steps`` scaled by
 :func:`amos_gym.bench.zoo.scale_to_envs` so that the rollout stays 2,048 steps;
 ``torch.set_num_threads(1)``), ``learn`` timed on:
@@ -38,9 +38,9 @@ from amos_gym.bench import zoo
 REPO = Path(__file__).resolve().parent.parent
 #: config name -> (env id, n_envs, floor: "dummy" or "batch")
 CONFIGS: dict[str, tuple[str, int, str]] = {
-    "dummy4": ("AmosWD06-v0", 4, "dummy"),
-    "batch4": ("AmosWD06-v0", 4, "batch"),
-    "batch16": ("AmosWD06-v0", 16, "batch"),
+    "dummy4": ("AmosWD06-v1", 4, "dummy"),
+    "batch4": ("AmosWD06-v1", 4, "batch"),
+    "batch16": ("AmosWD06-v1", 16, "batch"),
     "ant1": ("Ant-v5", 1, "dummy"),
 }
 ROLLOUT = 2048
@@ -48,7 +48,7 @@ ROLLOUT = 2048
 
 def hyperparams(n_envs: int, rollout: int = ROLLOUT) -> zoo.Hyperparams:
     """The benchmark's PPO section on ``n_envs`` envs, its rollout kept (``rollout`` steps)."""
-    hp = zoo.load(REPO / "configs" / "rl" / "ppo.yml", "ppo", "AmosWD06-v0")
+    hp = zoo.load(REPO / "configs" / "rl" / "ppo.yml", "ppo", "AmosWD06-v1")
     if rollout != hp.n_envs * hp.kwargs["n_steps"]:
         hp = zoo.parse({**hp.raw, "n_steps": rollout // hp.n_envs}, "ppo", hp.env_id)
     return zoo.scale_to_envs(hp, n_envs)

@@ -22,7 +22,7 @@ from amos_gym.control import LocomotionPolicy
 from amos_gym.rollout import run_episode
 
 KINDS = {
-    "flat": ("AmosWD06-v0", {}),
+    "flat": ("AmosWD06-v1", {}),
     "blocks": ("AmosWD06Rough-v0", {"terrain": "blocks", "terrain_height": 0.02}),
     "steps": ("AmosWD06Rough-v0", {"terrain": "steps", "terrain_height": 0.02}),
     "slope": ("AmosWD06Rough-v0", {"terrain": "slope", "slope_angle": 10.0}),

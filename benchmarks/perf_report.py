@@ -6,7 +6,7 @@ of how many repeats it is):
 1. the sensor-driven controller (WD06, one parameter set per individual, batch axis first) at
    batch 1 and 1024: microseconds per control step for the whole batch and per row (the best
    block, ``bench_controller.time_step``);
-2. ``env.step`` of ``gym.make`` (``AmosWD06-v0`` under random actions and the paper's forward
+2. ``env.step`` of ``gym.make`` (``AmosWD06-v1`` under random actions and the paper's forward
    gait, ``AmosWD06Obstacles-v0`` under random actions) against raw
    ``mujoco.mj_step(nstep=frame_skip)`` on the same model from the same states with the same
    controls: each as a loop, and interleaved step by step (per-step medians, median over
@@ -21,7 +21,7 @@ of how many repeats it is):
    generations, ``bench_evolve.toolkit``);
 5. Stable-Baselines3 PPO (``MlpPolicy``, default hyperparameters, one ``DummyVecEnv`` env from
    ``make_vec_env``, ``torch.set_num_threads(1)``) environment steps per second of ``learn``
-   (rollouts and updates) on ``AmosWD06-v0`` and on Gymnasium's ``Ant-v5`` (skipped, with the
+   (rollouts and updates) on ``AmosWD06-v1`` and on Gymnasium's ``Ant-v5`` (skipped, with the
    reason, if ``Ant-v5`` cannot be made); the median over repeats after a warm-up;
 6. PPO with the benchmark's own settings (``configs/rl/ppo.yml``: rollout 2,048 steps, batch
    64, 10 epochs, ``VecNormalize``) on the batched vector env of 4 and of 16 rows (``n_steps``
@@ -206,7 +206,7 @@ def controller_figures(repeats: int) -> dict[str, float]:
     return out
 
 
-ENV_IDS = {"walk": "AmosWD06-v0", "obstacles": "AmosWD06Obstacles-v0"}
+ENV_IDS = {"walk": "AmosWD06-v1", "obstacles": "AmosWD06Obstacles-v0"}
 
 
 def env_figures(steps: int, repeats: int) -> dict[str, float]:
@@ -308,7 +308,7 @@ def ppo_figures(warmup: int, steps: int, repeats: int, n_steps: int | None) -> t
     import amos_gym  # noqa: F401  (registers the ids)
 
     out, skipped = {}, {}
-    for key, env_id in (("amos", "AmosWD06-v0"), ("ant", "Ant-v5")):
+    for key, env_id in (("amos", "AmosWD06-v1"), ("ant", "Ant-v5")):
         try:
             import gymnasium as gym
 
@@ -376,7 +376,7 @@ ROWS: dict[str, tuple[str, str, str]] = {
     "controller_b1024_us_per_row": ("controller, batch 1024, per row", "us", "best block"),
     **{
         f"env_{k}_{src}_{what}": (f"{label}: {name}, {src} actions", unit, "median")
-        for k, label in (("walk", "AmosWD06-v0"), ("obstacles", "AmosWD06Obstacles-v0"))
+        for k, label in (("walk", "AmosWD06-v1"), ("obstacles", "AmosWD06Obstacles-v0"))
         for src in ("random", "paper")
         for what, name, unit in (
             ("gym_make_us", "`gym.make` env.step", "us"),
@@ -392,7 +392,7 @@ ROWS: dict[str, tuple[str, str, str]] = {
     },
     **{
         f"{kind}_{k}_{t}_{what}": (f"{label}, {t} thread{'s' * (t > 1)}: {name}", unit, stat)
-        for k, label in (("walk", "AmosWD06-v0"), ("obstacles", "AmosWD06Obstacles-v0"))
+        for k, label in (("walk", "AmosWD06-v1"), ("obstacles", "AmosWD06Obstacles-v0"))
         for t in (1, 2)
         for kind, what, name, unit, stat in (
             ("evaluate", "steps_per_s", "`evaluate`", "steps/s", "median"),
@@ -404,15 +404,15 @@ ROWS: dict[str, tuple[str, str, str]] = {
     },
     **{
         f"raw_{k}_2_over_1": (f"{label}: raw physics 2 threads / 1 thread", "x", "median")
-        for k, label in (("walk", "AmosWD06-v0"), ("obstacles", "AmosWD06Obstacles-v0"))
+        for k, label in (("walk", "AmosWD06-v1"), ("obstacles", "AmosWD06Obstacles-v0"))
     },
     "evolve_1_workers_evals_per_s": ("evolution, 1 worker", "evals/s", "median"),
     "evolve_2_workers_evals_per_s": ("evolution, 2 workers", "evals/s", "median"),
     "evolve_1_workers_steps_per_s": ("evolution, 1 worker", "steps/s", "median"),
     "evolve_2_workers_steps_per_s": ("evolution, 2 workers", "steps/s", "median"),
-    "ppo_amos_steps_per_s": ("PPO learn, AmosWD06-v0", "steps/s", "median"),
+    "ppo_amos_steps_per_s": ("PPO learn, AmosWD06-v1", "steps/s", "median"),
     "ppo_ant_steps_per_s": ("PPO learn, Ant-v5", "steps/s", "median"),
-    "ppo_amos_train_share": ("PPO, AmosWD06-v0: share of time in updates", "", "median"),
+    "ppo_amos_train_share": ("PPO, AmosWD06-v1: share of time in updates", "", "median"),
     "ppo_ant_train_share": ("PPO, Ant-v5: share of time in updates", "", "median"),
     "ppo_batch4_steps_per_s": ("PPO learn, bench settings, batched env x4", "steps/s", "median"),
     "ppo_batch16_steps_per_s": ("PPO learn, bench settings, batched env x16", "steps/s", "median"),
@@ -490,7 +490,7 @@ def render(report: dict[str, Any]) -> str:
     ppo_n = s["ppo"][3] or "default (2048)"
     lines.append(
         f"mode: {s['mode']}; evaluate: 64 candidates x 1 seed x {s['evaluate_seconds']} s of "
-        f"AmosWD06-v0 forward walking; evolution: CMA-ES popsize 16, 4 s episodes; PPO n_steps "
+        f"AmosWD06-v1 forward walking; evolution: CMA-ES popsize 16, 4 s episodes; PPO n_steps "
         f"{ppo_n}, warm-up {s['ppo'][0]} steps; PPO on the batch: rollout {s['ppo_batch'][2]} "
         f"steps, batch 64, 10 epochs; took {report['wall_s']:.0f} s"
     )

@@ -6,7 +6,7 @@ name: both_robots
 seed: 0
 generations: 15
 task:
-  env_id: [AmosWD06-v0, AmosWD08-v0]
+  env_id: [AmosWD06-v1, AmosWD08-v1]
   seconds: 10.0
   controller: forward
   objective: forward_velocity

@@ -4,7 +4,7 @@ name: smoke
 seed: 0
 generations: 4
 task:
-  env_id: AmosWD06-v0
+  env_id: AmosWD06-v1
   seconds: 4.0
   controller: forward
   objective: forward_velocity

@@ -5,7 +5,7 @@ name: speed_wd08
 seed: 0
 generations: 15
 task:
-  env_id: AmosWD08-v0
+  env_id: AmosWD08-v1
   seconds: 10.0
   controller: forward
   objective: forward_velocity

@@ -52,7 +52,8 @@ class Kind:
     """A kind of contender (see the module docstring)."""
 
     name: str
-    #: job order: costlier kinds first (lower first), so that parallel workers finish together
+    #: job order (lower first): the untrained baselines, then the costlier kinds first, so that
+    #: a partial run can be normalised and parallel workers finish together
     cost: int = 0
     #: ``baseline``, ``paper``, ``evolution`` or ``rl``: how the report draws its learning curve
     family: ClassVar[str] = ""
@@ -268,8 +269,8 @@ class Learner(Kind):
 KINDS: dict[str, Kind] = {
     k.name: k
     for k in (
-        Stand("stand", cost=6),
-        Paper("paper", cost=5),
+        Stand("stand", cost=-2),  # first: seconds each, and every report needs them
+        Paper("paper", cost=-1),
         Evolution("cmaes", cost=4, strategy="cmaes"),
         Evolution("ens3", cost=3, strategy="ens3", structure=True),
         Learner("ppo", cost=2, algorithm="ppo"),

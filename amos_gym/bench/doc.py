@@ -118,6 +118,16 @@ def run_section(res: Mapping[str, Any], results_dir: str, command: str) -> list[
            + ", ".join(res["missing_jobs"]) + ")") + ".",
         f"- **Statistics**: 95 % CIs from {st['reps']} bootstrap resamples (seed {st['seed']}).",
     ]  # fmt: skip
+    profile = (res.get("config") or {}).get("profile")
+    if profile == "quick":
+        lines += ["", "**This is the quick profile**: a smoke run of the pipeline with budgets of "
+                  "a few thousand env steps, not a result; its numbers say nothing about which "
+                  "contender is better."]  # fmt: skip
+    elif not res["complete"]:
+        lines += ["", f"**The run is not complete**: {len(res['missing_jobs'])} of "
+                  f"{len(res['missing_jobs']) + len(res.get('jobs') or [])} jobs are still to run "
+                  "(`amos bench --resume`); the tables hold the finished jobs only, and a "
+                  "contender missing a task or seeds is reported over what it has."]  # fmt: skip
     return lines
 
 
@@ -125,18 +135,22 @@ def protocol(res: Mapping[str, Any]) -> list[str]:
     """The protocol rendered from the resolved config."""
     cfg = res["config"]
     lines = ["## Protocol", "", DESIGN, "", "### Tasks", ""]
-    lines += _table(["task", "env", "env arguments", "training episode (s)",
+    lines += _table(["task", "env", "env arguments", "held-out only", "training episode (s)",
                      "evaluation episode (s)", "the paper's controller"],
-                    [[t, f"`{v['env_id']}`", _kv(v.get("env_kwargs")), f"{v['seconds']:g}",
-                      f"{v.get('eval_seconds', v['seconds']):g}", v["controller"]]
+                    [[t, f"`{v['env_id']}`", _kv(v.get("env_kwargs")),
+                      _kv(v.get("eval_kwargs")) if v.get("eval_kwargs") else "-",
+                      f"{v['seconds']:g}", f"{v.get('eval_seconds', v['seconds']):g}",
+                      v["controller"]]
                      for t, v in cfg["tasks"].items()])  # fmt: skip
     lines += ["", "### Contenders and budgets (env steps per training run)", ""]
     rows = []
     for name, c in cfg["contenders"].items():
         fam = stats.family(cfg, name)
         budgets = ", ".join(f"{t}: {b:,}" for t, b in (c.get("budgets") or {}).items())
-        extra = {k: v for k, v in c.items() if k in ("popsize", "sigma0", "preset", "hyperparams",
-                                                      "override") and v}  # fmt: skip
+        keys = {"baseline": (), "paper": ("preset", "reflexes"), "evolution": ("popsize",
+                "sigma0") if c["kind"] == "cmaes" else ("popsize",),
+                "rl": ("hyperparams", "override")}.get(fam, ())  # fmt: skip
+        extra = {k: v for k, v in c.items() if k in keys and v}
         rows.append([f"`{name}`", c["kind"], fam, ", ".join(c["tasks"]),
                      budgets if stats.trains(cfg, name) else "untrained", _kv(extra)])  # fmt: skip
     lines += _table(["contender", "kind", "family", "tasks", "budget", "settings"], rows)
@@ -164,6 +178,11 @@ def protocol(res: Mapping[str, Any]) -> list[str]:
               "(besides nominal): " + "; ".join(f"{k}: {_kv(v) if isinstance(v, dict) else v}"
                                                for k, v in (cfg.get("conditions") or {}).items())
               + "."]  # fmt: skip
+    dr = cfg.get("randomized")
+    if dr:
+        ranges = _kv(dr) if isinstance(dr, dict) else dr
+        lines.append(f"- **Randomized condition** (`randomized`): per episode, {ranges} (masses "
+                     "and servo strength as factors on the nominal values, friction absolute).")
     norm = res["statistics"]["normalisation"]
     lines += ["", "### Normalisation", "",
               f"A job's score on a task is (R - R_{norm['lower']}) / (R_{norm['upper']} - "

@@ -44,7 +44,7 @@ COLUMNS: dict[str, tuple[str, float, str]] = {
 }
 
 #: The figures :func:`write` draws, by file stem.
-FIGURES = ("learning_curves", "iqm", "iqm_env_steps", "iqm_wall_time", "profiles", "improvement",
+FIGURES = ("learning_curves", "iqm", "iqm_env_steps", "iqm_cpu_time", "profiles", "improvement",
            "speed", "robustness")  # fmt: skip
 
 
@@ -437,8 +437,9 @@ def learning_curves_figure(cfg: Mapping[str, Any], st: Mapping[str, Any],
 def iqm_over_figure(cfg: Mapping[str, Any], st: Mapping[str, Any],
                     x: str = "env_steps") -> Any:  # fmt: skip
     """Per task, each trained contender's score IQM over seeds with its 95 % CI band at its
-    snapshots, against env steps (``x="env_steps"``) or training wall seconds
-    (``"wall_time"``); the paper at 1 and standing at 0 dashed."""
+    snapshots, against env steps (``x="env_steps"``), training CPU seconds (``"cpu_time"``,
+    the training process's own) or wall seconds (``"wall_time"``); the paper at 1 and standing
+    at 0 dashed."""
     tasks = list(st["per_task_snapshots"]) or list(cfg["tasks"])
     colour = _colours(cfg)
     fig, axes = _panels(max(len(tasks), 1))
@@ -452,7 +453,8 @@ def iqm_over_figure(cfg: Mapping[str, Any], st: Mapping[str, Any],
         ax.axhline(1, color="k", ls="--", lw=0.8, label="paper (nominal) = 1")
         ax.axhline(0, color="0.5", ls=":", lw=0.8, label="stand = 0")
         ax.set(title=task, ylabel="normalised score IQM (95 % CI)",
-               xlabel="env steps" if x == "env_steps" else "training wall time (s)")  # fmt: skip
+               xlabel={"env_steps": "env steps", "cpu_time": "training CPU time (s)"}.get(
+                   x, "training wall time (s)"))  # fmt: skip
     _legend_outside(fig, axes)
     fig.suptitle("Score IQM over training seeds at the snapshots (band: 95 % bootstrap CI)")
     fig.tight_layout()
@@ -578,7 +580,7 @@ def figures(cfg: Mapping[str, Any], st: Mapping[str, Any], cur: Mapping[str, Any
         "learning_curves": learning_curves_figure(cfg, st, cur),
         "iqm": iqm_figure(cfg, st),
         "iqm_env_steps": iqm_over_figure(cfg, st, "env_steps"),
-        "iqm_wall_time": iqm_over_figure(cfg, st, "wall_time"),
+        "iqm_cpu_time": iqm_over_figure(cfg, st, "cpu_time"),
         "profiles": profiles_figure(cfg, st),
         "improvement": improvement_figure(cfg, st),
         "speed": speed_figure(cfg, st),

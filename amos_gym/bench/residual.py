@@ -88,7 +88,7 @@ class ResidualWrapper(gym.Wrapper):
     """An amos-gym env whose action is a correction of the paper's controller (module docstring).
 
     Args:
-        env: an amos-gym env (``gym.make("AmosWD06-v0")``, ...).
+        env: an amos-gym env (``gym.make("AmosWD06-v1")``, ...).
         controller: ``"sensor"`` or a Table 1 pattern (``"forward"``).
         scale: bound of the correction (motor-neuron units), in (0, 2].
         params: the controller's parameters (None: the paper's; a params or best.json path).
@@ -142,7 +142,7 @@ class ResidualVectorWrapper(VectorWrapper):
     first observation, while the other rows' controller state is left as it was.
 
     Arguments as for :class:`ResidualWrapper`; ``env`` is a vector env of an amos-gym id
-    (``gym.make_vec("AmosWD06-v0", num_envs=n)``). :attr:`sent` holds the last actions sent.
+    (``gym.make_vec("AmosWD06-v1", num_envs=n)``). :attr:`sent` holds the last actions sent.
     """
 
     def __init__(

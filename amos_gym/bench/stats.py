@@ -87,6 +87,11 @@ def mean_std(values: Iterable[float]) -> tuple[float, float, int]:
     return float(v.mean()), float(v.std(ddof=1)) if v.size > 1 else float("nan"), int(v.size)
 
 
+def _or(value: Any, fallback: Any) -> float:
+    v = value if value is not None else fallback
+    return float("nan") if v is None else float(v)
+
+
 def points(rec: Mapping[str, Any]) -> list[dict[str, Any]]:
     """A trained job's evaluations along training: its snapshots, then the final evaluation
     (nominal) at the training budget unless a snapshot has that budget; by budget."""
@@ -95,7 +100,8 @@ def points(rec: Mapping[str, Any]) -> list[dict[str, Any]]:
     nominal = (rec.get("conditions") or {}).get("nominal")
     if nominal and tr.get("budget") and all(p["budget"] != tr["budget"] for p in pts):
         pts.append({"budget": tr["budget"], "env_steps": tr.get("env_steps"),
-                    "wall_time": tr.get("wall_time"), "metrics": nominal["metrics"]})  # fmt: skip
+                    "wall_time": tr.get("wall_time"), "cpu_time": tr.get("cpu_time"),
+                    "metrics": nominal["metrics"]})  # fmt: skip
     return sorted(pts, key=lambda p: p["budget"])
 
 
@@ -324,7 +330,7 @@ def summary(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]],
             tr = [r.get("training") or {} for r in rs]
             training = {k: dict(zip(("mean", "std", "n"), mean_std(t.get(k, np.nan) for t in tr),
                                     strict=True))
-                        for k in ("env_steps", "wall_time", "budget")}  # fmt: skip
+                        for k in ("env_steps", "wall_time", "cpu_time", "budget")}  # fmt: skip
             out[task][cname] = {"over": over, "seeds": [r["seed"] for r in rs],
                                 "conditions": conds, "training": training}  # fmt: skip
     return out
@@ -401,7 +407,10 @@ def compute(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]], reps: int
                 est = iqm_ci(v, reps, seed)
                 steps = mean_std(p.get("env_steps", np.nan) for p in at)[0]
                 wall = mean_std(p.get("wall_time", np.nan) for p in at)[0]
-                rows.append({"budget": b, **est, "env_steps": steps, "wall_time": wall})
+                # CPU seconds of the training process (older records: wall seconds)
+                cpu = mean_std(_or(p.get("cpu_time"), p.get("wall_time")) for p in at)[0]
+                rows.append({"budget": b, **est, "env_steps": steps, "wall_time": wall,
+                             "cpu_time": cpu})  # fmt: skip
             if rows:
                 res["per_task_snapshots"][task][cname] = rows
     return res

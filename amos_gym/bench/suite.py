@@ -62,7 +62,8 @@ class Job:
 
 
 def jobs(cfg: dict[str, Any]) -> list[Job]:
-    """Every job of a config, the costliest kinds first (so that workers finish together)."""
+    """Every job of a config in the kinds' order (``Kind.cost``: the untrained baselines first,
+    then the costliest kinds, so that workers finish together)."""
     out = []
     for cname, c in cfg["contenders"].items():
         for t in c["tasks"]:

@@ -2,7 +2,7 @@
 
 A file maps env ids to settings (``configs/rl/ppo.yml``)::
 
-    AmosWD06-v0:
+    AmosWD06-v1:
       n_timesteps: !!float 1e5
       policy: MlpPolicy
       n_envs: 4
@@ -22,7 +22,7 @@ As in the zoo: ``normalize`` is a bool or ``"dict(norm_obs=..., norm_reward=...)
 ``env_wrapper`` a class path or a list of ``{path: kwargs}``; ``policy_kwargs`` a Python
 ``dict(...)`` string (evaluated with ``dict`` and ``nn`` = ``torch.nn`` only); a value
 ``lin_X`` is a linear schedule from X to 0. The zoo reads these with
-``python -m rl_zoo3.train --algo ppo --env AmosWD06-v0 --gym-packages amos_gym
+``python -m rl_zoo3.train --algo ppo --env AmosWD06-v1 --gym-packages amos_gym
 --conf-file configs/rl/ppo.yml``.
 """
 

@@ -319,7 +319,7 @@ def _nominal(robot: str) -> dict[str, str]:
 
     import amos_gym  # noqa: F401  (registers the ids)
 
-    env = gym.make("AmosWD06-v0" if robot == "wd06" else "AmosWD08-v0")
+    env = gym.make("AmosWD06-v1" if robot == "wd06" else "AmosWD08-v1")
     u = env.unwrapped
     m, ix = u.model, u.rows.index
     trunk, leg = model_bodies(m, ix.robot, ix.root_body)

@@ -10,7 +10,7 @@ vector wrappers and seeded as SB3's ``make_vec_env`` seeds (env i: ``seed + i``)
     from stable_baselines3 import PPO
     from amos_gym.envs.sb3 import make_sb3_vec_env
 
-    model = PPO("MlpPolicy", make_sb3_vec_env("AmosWD06-v0", num_envs=8), seed=0)
+    model = PPO("MlpPolicy", make_sb3_vec_env("AmosWD06-v1", num_envs=8), seed=0)
 
 Requires the ``rl`` extra (``pip install -e .[rl]``).
 """

@@ -1,6 +1,6 @@
 """A batched ``gymnasium.vector.VectorEnv`` for every amos-gym id, on the envs' own step.
 
-``gym.make_vec("AmosWD06-v0", num_envs=N)`` returns an :class:`AmosVectorEnv`: N rows of one
+``gym.make_vec("AmosWD06-v1", num_envs=N)`` returns an :class:`AmosVectorEnv`: N rows of one
 :class:`~amos_gym.envs.core.Rows`, stepped together (physics on ``mujoco.batch.Batch``,
 actuation and sensing batched), in one process. It follows Gymnasium's conventions and gives the
 same numbers as ``gym.make_vec(..., vectorization_mode="sync")`` of the same id, seeds and

@@ -45,7 +45,7 @@ SENSOR = "sensor"
 class Task:
     """What to evaluate: an env, an episode length, a controller and an objective.
 
-    - ``env_id``: a registered amos-gym id (``AmosWD06-v0``, ...), with ``env_kwargs``;
+    - ``env_id``: a registered amos-gym id (``AmosWD06-v1``, ...), with ``env_kwargs``;
     - ``seconds``: episode length in simulated seconds (``round(seconds / env.dt)`` steps);
     - ``controller``: ``"sensor"`` (the sensor-driven controller, Fig. 28) or a Table 1 pattern
       for the locomotion controller (e.g. ``"forward"``);
