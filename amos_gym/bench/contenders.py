@@ -77,6 +77,11 @@ class Kind:
     def evaluator(self, cfg: Mapping[str, Any], job: Any, out: Path) -> Evaluator:
         raise NotImplementedError
 
+    def sampled_evaluator(self, cfg: Mapping[str, Any], job: Any, out: Path) -> Evaluator | None:
+        """The evaluator with sampled actions (the side check of :mod:`.stochastic`), for the
+        kinds whose policy has action noise; None for the others."""
+        return None
+
 
 def budget(cfg: Mapping[str, Any], job: Any) -> int:
     """The env-step budget of ``job``."""
@@ -261,6 +266,27 @@ class Learner(Kind):
             src = d if snapshot is None else d / "snapshots" / str(snapshot)
             return evaluate_policy(task, lambda rows: agents.batch_policy(src, hp, rows), seeds,
                                    threads=1, options=opts, phases=phases)  # fmt: skip
+
+        return f
+
+    def sampled_evaluator(self, cfg: Mapping[str, Any], job: Any, out: Path) -> Evaluator | None:
+        """The final agent with its action noise (``deterministic=False``), torch seeded with
+        :data:`.suite.SAMPLED_SEED` first; residual agents are left out."""
+        import torch
+
+        from amos_gym.bench import agents
+        from amos_gym.bench.stochastic import Sampled
+        from amos_gym.bench.suite import SAMPLED_SEED
+        from amos_gym.rollout import evaluate_policy
+
+        if self.residual:
+            return None
+        hp, d = self.hyperparams(cfg, job), job.train_dir(out)
+
+        def f(task, seeds, opts, phases=None, snapshot=None):
+            torch.manual_seed(SAMPLED_SEED)
+            return evaluate_policy(task, lambda rows: Sampled(agents.batch_policy(d, hp, rows)),
+                                   seeds, threads=1, options=opts, phases=phases)  # fmt: skip
 
         return f
 

@@ -62,6 +62,9 @@ DESIGN = """\
   changed at a time from the task's nominal value (what it was trained on), and under
   `randomized`, where each episode draws its friction, masses and servo strength from ranges
   that no contender trained on (`amos_gym.envs.randomize`).
+- Rough terrain: random blocks at the height where the terrain sweep (`docs/terrain.md`) found
+  the paper's controller challenged but not hopeless (its reasons, with the sweep's numbers, in
+  the comment of `configs/bench.yaml`).
 - Metrics (`amos_gym.rollout.metrics`): task return (the env's reward summed over the
   episode), mean forward speed, cost of transport (positive work over m g distance), falls (the
   UD reading past its threshold), collision events (contacts with an obstacle that start), stuck
@@ -259,6 +262,16 @@ def render(results_dir: str | Path, out: str | Path, command: str | None = None)
     lines += protocol(res)
     lines += ["", "## Results", "", report.table(cfg, st).rstrip(), "", "## Findings", ""]
     lines += [f"- {s}" for s in res.get("findings") or report.findings(st)]
+    from amos_gym.bench.stochastic import compare
+
+    sampled = compare(results_dir)
+    if len(sampled) > 2:
+        lines += ["", "## Side check: SB3 agents with sampled actions", "",
+                  "The protocol evaluates every contender deterministically (SB3: the mean "
+                  "action). The suite also evaluated each final SB3 agent (the residual ones "
+                  "aside) at nominal with its action noise, torch seeded, on the same held-out "
+                  "episodes (`python -m amos_gym.bench.stochastic` prints this table); return, "
+                  "mean ± std (ddof 1) over training seeds:", "", *sampled]  # fmt: skip
     lines += ["", "## Figures", ""]
     for name in report.FIGURES:
         if (Path(results_dir) / f"{name}.png").is_file():

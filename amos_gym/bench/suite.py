@@ -44,6 +44,10 @@ METRICS = ("episode_return", "forward_velocity", "distance", "cost_of_transport"
            "x_position")  # fmt: skip
 
 
+#: torch seed of the sampled-action side check (``record["sampled"]``, :mod:`.stochastic`)
+SAMPLED_SEED = 0
+
+
 @dataclass(frozen=True)
 class Job:
     task: str
@@ -177,6 +181,10 @@ def run_job(cfg: dict[str, Any], out: str | Path, job: Job) -> dict[str, Any]:
         record["snapshots"].append(
             {**snap, "metrics": _evaluated(ev, task, opts, phases)["metrics"]}
         )
+    sampled = kind_of(cfg, job.contender).sampled_evaluator(cfg, job, out)
+    if sampled is not None:  # the side check: SB3 agents with their action noise, at nominal
+        ev = sampled(task, seeds, opts, phases)
+        record["sampled"] = {"torch_seed": SAMPLED_SEED, **_evaluated(ev, task, opts, phases)}
     record["eval_wall_time"] = round(time.perf_counter() - t0, 3)
     write_json(path, record)
     return record

@@ -346,6 +346,14 @@ def test_amos_bench_end_to_end_and_resume(tmp_path: Path) -> None:
             (snap,) = rec["snapshots"]
             assert snap["budget"] == 300 and 300 <= snap["env_steps"] < 600
             assert len(snap["metrics"]["episode_return"]) == 2
+        # the sampled-action side check: SB3 agents only, on the nominal held-out episodes
+        assert ("sampled" in rec) == (rec["kind"] == "ppo")
+        if rec["kind"] == "ppo":
+            assert rec["sampled"]["seeds"] == rec["conditions"]["nominal"]["seeds"]
+    from amos_gym.bench.stochastic import compare
+
+    rows = compare(out)
+    assert len(rows) == 3 and rows[2].startswith("| walk | ppo | ") and rows[2].endswith(" 2 |")
     assert walk["paper"]["conditions"]["nominal"]["forward_velocity"][0] > 0.03
     assert set(walk["paper"]["conditions"]) == {"nominal", "servo_latency=2"}
     table = (out / "table.md").read_text()
