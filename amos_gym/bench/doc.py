@@ -184,8 +184,10 @@ def protocol(res: Mapping[str, Any]) -> list[str]:
     dr = cfg.get("randomized")
     if dr:
         ranges = _kv(dr) if isinstance(dr, dict) else dr
-        lines.append(f"- **Randomized condition** (`randomized`): per episode, {ranges} (masses "
-                     "and servo strength as factors on the nominal values, friction absolute).")
+        lines.append(
+            f"- **Randomized condition** (`randomized`): per episode, {ranges} (masses "
+            "and servo strength as factors on the nominal values, friction absolute)."
+        )
     norm = res["statistics"]["normalisation"]
     lines += ["", "### Normalisation", "",
               f"A job's score on a task is (R - R_{norm['lower']}) / (R_{norm['upper']} - "

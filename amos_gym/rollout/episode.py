@@ -60,7 +60,8 @@ def run_episode(
     to a file, every ``video_every``-th step (the frame rate scaled to match);
     ``phase`` seeds the CPG's start (``policy.reset(seed=phase)``, as the ``phases`` of
     :func:`~amos_gym.rollout.evaluate`); ``observations`` records the observation groups; a
-    policy whose controller has ``preprocessing()`` (the sensor-driven one) has its NP1..NP4 and I1..I5 signals recorded.
+    policy whose controller has ``preprocessing()`` (the sensor-driven one) has its NP1..NP4
+    and I1..I5 signals recorded.
     """
     check_reach(env, policy)
     obs, info = env.reset(seed=seed, options=dict(options) if options else None)

@@ -80,8 +80,11 @@ def test_an_n_envs_override_rescales_the_contenders_file() -> None:
         "tasks": {"walk": {"env_id": ENV}},
         "contenders": {
             "ppo": {"hyperparams": str(RL / "ppo.yml"), "override": {"n_envs": 4}, **walk},
-            "own": {"hyperparams": str(RL / "ppo.yml"), "override": {"n_envs": 2, "n_steps": 8},
-                    **walk},  # fmt: skip
+            "own": {
+                "hyperparams": str(RL / "ppo.yml"),
+                "override": {"n_envs": 2, "n_steps": 8},
+                **walk,
+            },
             "sac": {"hyperparams": str(RL / "sac.yml"), "override": {"n_envs": 16}, **walk},
         },
     }
