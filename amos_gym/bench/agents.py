@@ -188,6 +188,19 @@ def learning_curve(out: str | Path) -> tuple[np.ndarray, np.ndarray]:
     return np.cumsum(np.array(lengths, dtype=np.int64)[order]), np.array(returns)[order]
 
 
+class Sampled:
+    """An agent that samples its actions (``deterministic=False``)."""
+
+    def __init__(self, agent: Any) -> None:
+        self.agent = agent
+
+    def reset(self) -> None:
+        self.agent.reset()
+
+    def predict(self, x: np.ndarray, deterministic: bool = True):
+        return self.agent.predict(x, deterministic=False)
+
+
 class Normalized:
     """An SB3 model whose inputs pass through saved ``VecNormalize`` statistics (if any)."""
 

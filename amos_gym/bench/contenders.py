@@ -36,6 +36,9 @@ OBJECTIVE = "episode_return"
 #: (``snapshot``: None for the final controller, else the env steps of a kept snapshot)
 Evaluator = Callable[..., Any]
 
+#: torch seed of the sampled-action side check (``record["sampled"]``, :mod:`.stochastic`)
+SAMPLED_SEED = 0
+
 #: Each training seed's env seeds lie in ``[SEED_STRIDE * (k + 1), SEED_STRIDE * (k + 2))``.
 SEED_STRIDE = 1_000_000
 
@@ -271,22 +274,22 @@ class Learner(Kind):
 
     def sampled_evaluator(self, cfg: Mapping[str, Any], job: Any, out: Path) -> Evaluator | None:
         """The final agent with its action noise (``deterministic=False``), torch seeded with
-        :data:`.suite.SAMPLED_SEED` first; residual agents are left out."""
+        :data:`SAMPLED_SEED` first; residual agents are left out."""
         import torch
 
         from amos_gym.bench import agents
-        from amos_gym.bench.stochastic import Sampled
-        from amos_gym.bench.suite import SAMPLED_SEED
         from amos_gym.rollout import evaluate_policy
 
         if self.residual:
             return None
         hp, d = self.hyperparams(cfg, job), job.train_dir(out)
 
+        def make(rows):
+            return agents.Sampled(agents.batch_policy(d, hp, rows))
+
         def f(task, seeds, opts, phases=None, snapshot=None):
             torch.manual_seed(SAMPLED_SEED)
-            return evaluate_policy(task, lambda rows: Sampled(agents.batch_policy(d, hp, rows)),
-                                   seeds, threads=1, options=opts, phases=phases)  # fmt: skip
+            return evaluate_policy(task, make, seeds, threads=1, options=opts, phases=phases)
 
         return f
 

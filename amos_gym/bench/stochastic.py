@@ -11,24 +11,13 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
 from amos_gym.bench import suite
+from amos_gym.bench.agents import Sampled
 
-
-class Sampled:
-    """An agent that samples its actions (``deterministic=False``)."""
-
-    def __init__(self, agent: Any) -> None:
-        self.agent = agent
-
-    def reset(self) -> None:
-        self.agent.reset()
-
-    def predict(self, x: np.ndarray, deterministic: bool = True):
-        return self.agent.predict(x, deterministic=False)
+__all__ = ["Sampled", "compare"]
 
 
 def compare(out: str | Path) -> list[str]:

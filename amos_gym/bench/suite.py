@@ -35,17 +35,13 @@ from typing import Any
 import numpy as np
 
 from amos_gym.bench.conditions import conditions, key
-from amos_gym.bench.contenders import OBJECTIVE, kind_of
+from amos_gym.bench.contenders import OBJECTIVE, SAMPLED_SEED, kind_of
 from amos_gym.records import write_json
 
 #: Metrics kept per episode (names of :data:`amos_gym.rollout.metrics.METRICS`).
 METRICS = ("episode_return", "forward_velocity", "distance", "cost_of_transport", "fell",
            "collision_events", "stuck_time", "ground_covered", "duration",
            "x_position")  # fmt: skip
-
-
-#: torch seed of the sampled-action side check (``record["sampled"]``, :mod:`.stochastic`)
-SAMPLED_SEED = 0
 
 
 @dataclass(frozen=True)
