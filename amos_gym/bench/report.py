@@ -323,11 +323,17 @@ def _tasks_phrase(e: Mapping[str, Any]) -> str:
                                          " (the tasks it runs)")  # fmt: skip
 
 
-def findings(st: Mapping[str, Any]) -> list[str]:
+#: Training seeds a contender needs before a finding compares it (the field's minimum).
+MIN_SEEDS = 5
+
+
+def findings(st: Mapping[str, Any], min_seeds: int = MIN_SEEDS) -> list[str]:
     """The findings as sentences, each from an interval of ``st``: a difference from the
     paper's score (1 at nominal; its own score under another condition) or from probability 0.5
     only where the 95 % CI excludes it, "no difference shown" where it contains it. Untrained
-    contenders (one run) have no interval: their sentences state the score and no comparison."""
+    contenders (one run) have no interval: their sentences (at nominal) state the score and no
+    comparison; a contender with fewer than ``min_seeds`` training seeds (a run not finished)
+    gets its estimate and no comparison."""
     out = []
     for cond, per in st["iqm"].items():
         where = "at nominal" if cond == "nominal" else f"under {cond}"
@@ -338,10 +344,16 @@ def findings(st: Mapping[str, Any]) -> list[str]:
             v, (lo, hi) = e["iqm"], e["ci"]
             est = f"IQM {v:.2f} [{lo:.2f}, {hi:.2f}]"
             if e["runs"] < 2:
-                out.append(f"{cname} (untrained, one run) scores {v:.2f} {where} on "
-                           f"{_tasks_phrase(e)}; no interval (no training seeds).")  # fmt: skip
+                if cond == "nominal":
+                    out.append(f"{cname} (untrained, one run) scores {v:.2f} {where} on "
+                               f"{_tasks_phrase(e)}; no interval (no training seeds).")  # fmt: skip
                 continue
             if ref is None:
+                continue
+            if e["runs"] < min_seeds:
+                out.append(f"{cname}'s {est} {where} on {_tasks_phrase(e)} rests on "
+                           f"{e['runs']} training seeds, fewer than {min_seeds}: no comparison "
+                           "stated.")  # fmt: skip
                 continue
             paper = f"the paper's {ref:.2f}" if cond != "nominal" else "the paper's 1"
             if lo > ref:
@@ -355,7 +367,7 @@ def findings(st: Mapping[str, Any]) -> list[str]:
                            f"{paper} shown (95 % CI contains it).")  # fmt: skip
     runs = {c: e["runs"] for c, e in st["iqm"].get("nominal", {}).items()}
     for cname, e in st["improvement"].get("nominal", {}).items():
-        if runs.get(cname, 0) < 2:
+        if runs.get(cname, 0) < max(2, min_seeds):
             continue
         p, (lo, hi) = e["p"], e["ci"]
         est = f"P({cname} > paper) = {p:.2f} [{lo:.2f}, {hi:.2f}] at nominal"

@@ -194,3 +194,17 @@ def test_findings_state_a_difference_only_where_the_ci_excludes_it() -> None:
     assert report.findings(st)[-1].endswith("no difference shown (95 % CI contains 0.5).")
     st["improvement"]["nominal"] = {"a": {"p": 0.9, "ci": [0.7, 1.0]}}
     assert "a improves on the paper" in report.findings(st)[-1]
+
+
+def test_findings_compare_no_contender_with_fewer_than_five_seeds() -> None:
+    """A run not finished (2 of 5 seeds) gets its estimate and no comparison, even where its
+    interval excludes the paper's score."""
+    from amos_gym.bench import report
+
+    st = _st({"a": (1.46, 1.33, 1.59)})
+    st["iqm"]["nominal"]["a"]["runs"] = 2
+    st["improvement"]["nominal"] = {"a": {"p": 1.0, "ci": [1.0, 1.0]}}
+    (out,) = report.findings(st)
+    assert out == ("a's IQM 1.46 [1.33, 1.59] at nominal on t rests on 2 training seeds, fewer "
+                   "than 5: no comparison stated.")  # fmt: skip
+    assert "above" in report.findings(st, min_seeds=2)[0]
