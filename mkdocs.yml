@@ -74,6 +74,7 @@ nav:
       - Reflexes: reflexes.md
       - Reflex sweeps: reflexes_sweeps.md
       - Randomization: randomization.md
+      - Walking reward v1: reward_v1.md
       - Benchmark: benchmark.md
   - Design:
       - Architecture: architecture.md

@@ -349,7 +349,7 @@ class AmosWalkEnv(AmosEnv):
     ``info`` adds ``tracking_linear`` (k_lin), ``tracking_yaw`` (k_yaw), ``stepping`` (S) and
     ``tracking_gate`` (P). Over 10 s (WD06, seeds 0..2) the start posture held earns -15 (the
     control cost only) under every command, the paper's gait of the command 175 to 275
-    (``forward`` 198, ``marching`` 275); WD08 likewise (``docs/changelog.md``).
+    (``forward`` 198, ``marching`` 275); WD08 likewise (``docs/reward_v1.md``).
 
     Reward v0 (``reward_version=0``, the ``-v0`` ids, kept bit for bit for old records):
     ``reward_linear = linear_tracking_weight * k_lin``, ``reward_yaw = yaw_tracking_weight *
