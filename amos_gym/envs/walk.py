@@ -89,6 +89,10 @@ class WalkState(TaskState):
     air: np.ndarray  # (R, legs) int: control steps each foot has been off the ground
     last_step: np.ndarray  # (R, legs) int: the control step (1, 2, ...) of each leg's last step
     prev_step: np.ndarray  # (R, legs) int: and of the step before it
+    # reward v1's per-command constants, set with the command (init, reset)
+    base: np.ndarray  # (R,) the tracking kernels' product when standing still (B)
+    moving: np.ndarray  # (R,) bool: B < 1, the command asks for motion
+    denom: np.ndarray  # (R,) 1 - B where moving, else 1
 
 
 class WalkScenario(Scenario):
@@ -141,19 +145,32 @@ class WalkScenario(Scenario):
     def obs_groups(self) -> dict[str, tuple[int, float, float]]:
         return {"command": (3, -COMMAND_BOUND, COMMAND_BOUND)} if self.include_command else {}
 
+    def _standing(self, command: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(B, B < 1, the gate's denominator) of command rows (n, 3): the kernels' product for
+        standing still (v = 0, w = 0)."""
+        c = command * command
+        base = np.exp((c[:, 0] + c[:, 1]) * self._lin[0]) * np.exp(c[:, 2] * self._yaw[0])
+        moving = base < 1.0
+        return base, moving, np.where(moving, 1.0 - base, 1.0)
+
     def init_state(self, rows: Rows) -> WalkState:
         window = max(1, round(self.velocity_window / rows.dt))
+        command = np.tile(np.asarray(self.command, dtype=float), (rows.n, 1))
+        base, moving, denom = self._standing(command)
         return WalkState(
             window=window,
             velocities=np.zeros((rows.n, window, 3)),
             filled=np.zeros(rows.n, dtype=np.int64),
-            command=np.tile(np.asarray(self.command, dtype=float), (rows.n, 1)),
+            command=command,
             names=np.full(rows.n, self.command_name, dtype=f"<U{_NAME_WIDTH}"),
             swing=max(1, round(self.min_swing / rows.dt)),
             stepping_window=max(1, round(self.stepping_window / rows.dt)),
             air=np.zeros((rows.n, self.robot.n_legs), dtype=np.int64),
             last_step=np.full((rows.n, self.robot.n_legs), _NEVER, dtype=np.int64),
             prev_step=np.full((rows.n, self.robot.n_legs), _NEVER, dtype=np.int64),
+            base=base,
+            moving=moving,
+            denom=denom,
         )
 
     def reset_row(self, state: WalkState, rows: Rows, row: int, qpos, qvel, options) -> None:
@@ -174,6 +191,8 @@ class WalkScenario(Scenario):
             name = RANDOM_COMMANDS[int(rows.rngs[row].integers(len(RANDOM_COMMANDS)))]
             state.names[row] = name
             state.command[row] = COMMANDS[name]
+            b, m, d = self._standing(state.command[row : row + 1])
+            state.base[row], state.moving[row], state.denom[row] = b[0], m[0], d[0]
 
     def obs_values(self, state: WalkState, row: int) -> np.ndarray:
         return state.command[row].copy() if self.include_command else np.zeros(0)
@@ -210,10 +229,8 @@ class WalkScenario(Scenario):
         e = e * e
         k_lin = np.exp((e[:, 0] + e[:, 1]) * self._lin[0])
         k_yaw = np.exp(e[:, 2] * self._yaw[0])
-        c = cmd * cmd  # the kernels of standing still (v = 0, w = 0)
-        base = np.exp((c[:, 0] + c[:, 1]) * self._lin[0]) * np.exp(c[:, 2] * self._yaw[0])
-        moving = base < 1.0
-        gate = (k_lin * k_yaw - base) / np.where(moving, 1.0 - base, 1.0)
+        moving = state.moving[sel]
+        gate = (k_lin * k_yaw - state.base[sel]) / state.denom[sel]
         gate = np.where(moving, np.clip(gate, 0.0, 1.0), stepping)
         return {
             "tracking_linear": k_lin,
