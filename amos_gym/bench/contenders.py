@@ -55,9 +55,10 @@ class Kind:
     """A kind of contender (see the module docstring)."""
 
     name: str
-    #: job order (lower first): the untrained baselines, then the costlier kinds first, so that
-    #: a partial run can be normalised and parallel workers finish together
+    #: job order among equals (lower first); see :func:`job_cost`
     cost: int = 0
+    #: rough training env steps per CPU second on one core (the job order only)
+    rate: float = 1000.0
     #: ``baseline``, ``paper``, ``evolution`` or ``rl``: how the report draws its learning curve
     family: ClassVar[str] = ""
 
@@ -300,13 +301,23 @@ KINDS: dict[str, Kind] = {
     for k in (
         Stand("stand", cost=-2),  # first: seconds each, and every report needs them
         Paper("paper", cost=-1),
-        Evolution("cmaes", cost=4, strategy="cmaes"),
-        Evolution("ens3", cost=3, strategy="ens3", structure=True),
-        Learner("ppo", cost=2, algorithm="ppo"),
-        Learner("sac", cost=0, algorithm="sac"),
-        Learner("residual", cost=1, algorithm="ppo", residual=True),
+        Evolution("cmaes", cost=4, strategy="cmaes", rate=1800.0),
+        Evolution("ens3", cost=3, strategy="ens3", structure=True, rate=1500.0),
+        Learner("ppo", cost=2, algorithm="ppo", rate=800.0),
+        Learner("sac", cost=0, algorithm="sac", rate=50.0),
+        Learner("residual", cost=1, algorithm="ppo", residual=True, rate=900.0),
     )
 }
+
+
+def job_cost(cfg: Mapping[str, Any], job: Any) -> tuple[int, float, int]:
+    """The job order's key: the untrained baselines first (seconds each, and a partial run's
+    report needs them to normalise), then the trained jobs by their estimated CPU seconds
+    (budget / the kind's ``rate``), shortest first, so that each session of a long run finishes
+    as many jobs as it can and a stop cuts few."""
+    kind = kind_of(cfg, job.contender)
+    seconds = budget(cfg, job) / kind.rate if kind.trains else 0.0
+    return (int(kind.trains), seconds, kind.cost)
 
 
 def kind_of(cfg: Mapping[str, Any], contender: str) -> Kind:

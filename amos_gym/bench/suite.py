@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from amos_gym.bench.conditions import conditions, key
-from amos_gym.bench.contenders import OBJECTIVE, SAMPLED_SEED, kind_of
+from amos_gym.bench.contenders import OBJECTIVE, SAMPLED_SEED, job_cost, kind_of
 from amos_gym.records import write_json
 
 #: Metrics kept per episode (names of :data:`amos_gym.rollout.metrics.METRICS`).
@@ -62,14 +62,14 @@ class Job:
 
 
 def jobs(cfg: dict[str, Any]) -> list[Job]:
-    """Every job of a config in the kinds' order (``Kind.cost``: the untrained baselines first,
-    then the costliest kinds, so that workers finish together)."""
+    """Every job of a config, in :func:`~.contenders.job_cost` order (the untrained baselines,
+    then the trained jobs shortest first)."""
     out = []
     for cname, c in cfg["contenders"].items():
         for t in c["tasks"]:
             seeds = cfg["train_seeds"] if kind_of(cfg, cname).trains else [None]
             out += [Job(t, cname, s) for s in seeds]
-    return sorted(out, key=lambda j: kind_of(cfg, j.contender).cost)
+    return sorted(out, key=lambda j: job_cost(cfg, j))
 
 
 # ---------------------------------------------------------------------------- tasks
