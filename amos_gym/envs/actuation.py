@@ -73,7 +73,8 @@ class Actuation:
                 f"action has shape {got}, expected {want} "
                 f"(one motor output per joint: {', '.join(self.names)})"
             )
-        if not math.isfinite(a.sum()) and not np.isfinite(a).all():  # one reduction if fine
+        # one reduction if every entry is finite (ndarray.sum without its wrapper)
+        if not math.isfinite(np.add.reduce(a, axis=None)) and not np.isfinite(a).all():
             row = int(np.argwhere(~np.isfinite(a))[0, 0])
             bad = "NaN" if np.isnan(a[row]).any() else "inf"
             where = [self.names[i] for i in np.flatnonzero(~np.isfinite(a[row]))]

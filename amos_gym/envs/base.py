@@ -29,13 +29,7 @@ _ROW = np.zeros(1, dtype=np.intp)
 
 def scalar_info(info: Info, i: int = 0) -> dict[str, Any]:
     """Row ``i`` of a batched info dict as plain Python values (a vector as a tuple)."""
-    out: dict[str, Any] = {}
-    for key, v in info.items():
-        if v.ndim == 1:
-            out[key] = v.item(i)
-        else:
-            out[key] = tuple(v[i].tolist())
-    return out
+    return {key: v.item(i) if v.ndim == 1 else tuple(v[i].tolist()) for key, v in info.items()}
 
 
 class AmosEnv(MujocoEnv, utils.EzPickle):

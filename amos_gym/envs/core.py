@@ -482,7 +482,7 @@ class Rows:
         """One control step of rows ``idx``: (obs, reward, terminated, truncated, info).
 
         Every value is computed once per step for all the rows (whole-array operations), and
-        the kinematics on the columns of the rows (:func:`_columns`): a step of one row (the
+        the kinematics on the columns of the rows (:func:`columns`): a step of one row (the
         single env) runs the same lines on floats, about ten times cheaper than one-element
         arrays and with the same bits (``benchmarks/bench_env.py`` measures the rest)."""
         idx = np.asarray(idx, dtype=np.intp)
@@ -492,34 +492,47 @@ class Rows:
         # 1-3. actuation, the task's script, physics
         action = self.actuation.check(actions)
         target = self.delay.push(idx, self.actuation.targets(action))
-        x0, y0, yaw0 = _columns(self.pose[sel])  # before the step (used before the pose
+        x0, y0, yaw0 = columns(self.pose[sel])  # before the step (used before the pose
         # is written below: with every row they are views of it)
         scenario.pre_step(state, self, idx)
         physics.step(idx, target)
-        self.steps[sel] += 1
+        if r == self.n:
+            self.steps += 1
+        else:
+            self.steps[idx] += 1
 
         # 4. kinematics and sensing
-        x, y, z, qw, qx, qy, qz = _columns(physics.root[sel])
+        x, y, z, qw, qx, qy, qz = columns(physics.root[sel])
         yaw = yaw_of(qw, qx, qy, qz)
         dt = self.dt
         dx, dy = x - x0, y - y0
         dyaw = (yaw - yaw0 + math.pi) % (2.0 * math.pi) - math.pi
         ym = yaw0 + 0.5 * dyaw  # the heading at mid-step
         c, s = np.cos(ym), np.sin(ym)
-        fv = physics.force[sel] * physics.velocity[sel]
+        fv = first_row(physics.force[sel]) * first_row(physics.velocity[sel])
         sensordata = physics.sensordata[sel]
         per_row = self.sensing_rows(sel)  # domain randomization's sensing values, if any
         readings = sensing.read_clean(
             sensordata, self.task_values[sel], per_row.get("contact_scale")
         )
-        t = np.empty((len(_COLUMNS), r))  # the step's scalar info, a row per key
-        t[_X], t[_Y], t[_YAW], t[_Z] = x, y, yaw, z
-        t[_VX], t[_VY], t[_WZ] = dx / dt, dy / dt, dyaw / dt
-        t[_FWD], t[_LAT] = (c * dx + s * dy) / dt, (c * dy - s * dx) / dt
-        t[_DIST] = np.hypot(dx, dy)
-        t[_POWER] = np.abs(fv).sum(axis=1)
-        t[_POSITIVE] = np.maximum(fv, 0.0).sum(axis=1)
-        t[_UD] = readings[:, sensing.ud_column]  # the true UD, before the noise
+        # the step's scalar info, a row per key, in one call (floats or (r,) columns)
+        t = np.array(
+            [
+                x,
+                y,
+                yaw,
+                z,
+                dx / dt,
+                dy / dt,
+                (c * dx + s * dy) / dt,
+                (c * dy - s * dx) / dt,
+                dyaw / dt,
+                first_row(readings)[..., sensing.ud_column],  # the true UD, before the noise
+                np.hypot(dx, dy),
+                np.add.reduce(np.abs(fv), axis=-1),  # ndarray.sum without its wrapper
+                np.add.reduce(np.maximum(fv, 0.0), axis=-1),
+            ]
+        ).reshape(len(_COLUMNS), r)
         sigma = per_row.get("sigma")
         if sigma is not None or sensing.sigma > 0.0:
             sensing.add_noise(readings, [self.rngs[row] for row in idx.tolist()], sigma)
@@ -544,7 +557,7 @@ class Rows:
         w = scenario.contact_cost_weight
         if w:
             weight = self.weight[sel]
-            contact = sensordata.take(sensing.touch, axis=1).sum(axis=1) * w / -weight
+            contact = np.add.reduce(sensordata.take(sensing.touch, axis=1), axis=1) * w / -weight
         else:
             contact = np.zeros(r)
         info["reward_ctrl"] = ctrl
@@ -566,7 +579,7 @@ class Rows:
         return obs.copy(), reward, terminated, diverged.copy(), info
 
 
-def _columns(a: np.ndarray) -> Any:
+def columns(a: np.ndarray) -> Any:
     """The columns of rows ``a`` (r, k): k floats if r = 1, else k (r,) views.
 
     Arithmetic on floats is the same IEEE arithmetic as NumPy's on arrays, and NumPy's
@@ -576,3 +589,10 @@ def _columns(a: np.ndarray) -> Any:
     float operations (``tests/envs/test_vector.py`` checks every task's rows against the
     single env bit for bit)."""
     return a[0].tolist() if a.shape[0] == 1 else a.T
+
+
+def first_row(a: np.ndarray) -> np.ndarray:
+    """Rows ``a`` (r, ...) as row 0 if r = 1: the reductions of :meth:`Rows.step` over its
+    last axis then give scalars that :func:`columns`' floats stack with (the same loops, the
+    same bits)."""
+    return a[0] if a.shape[0] == 1 else a

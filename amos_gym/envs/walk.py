@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from amos_gym.envs.base import AmosEnv
-from amos_gym.envs.core import Info, Rows, Scenario, TaskState
+from amos_gym.envs.core import Info, Rows, Scenario, TaskState, columns, first_row
 
 #: Nominal forward speed (m/s): the paper's normal walking speed of AMOS-WD06 is 6.5 cm/s.
 NOMINAL_SPEED = 0.06
@@ -221,23 +221,21 @@ class WalkScenario(Scenario):
         state.prev_step[sel] = prev
         state.last_step[sel] = np.where(landed, step[:, None], last)
         state.air[sel] = np.where(on, 0, air + 1)
-        stepping = (step[:, None] - prev < state.stepping_window).mean(axis=1)
+        # the mean over legs, as ``.mean(axis=1)`` computes it (bit for bit), without its cost
+        recent = step[:, None] - prev < state.stepping_window
+        stepping = np.add.reduce(recent, axis=1, dtype=np.float64) / recent.shape[1]
+        # the kernels and the gate on the rows' columns: floats for one row (core.columns)
         n = np.minimum(step, state.window)
-        v = state.velocities[sel].sum(axis=1) / n[:, None]
-        cmd = state.command[sel]
-        e = v - cmd
-        e = e * e
-        k_lin = np.exp((e[:, 0] + e[:, 1]) * self._lin[0])
-        k_yaw = np.exp(e[:, 2] * self._yaw[0])
-        moving = state.moving[sel]
-        gate = (k_lin * k_yaw - state.base[sel]) / state.denom[sel]
-        gate = np.where(moving, np.clip(gate, 0.0, 1.0), stepping)
-        return {
-            "tracking_linear": k_lin,
-            "tracking_yaw": k_yaw,
-            "stepping": stepping,
-            "tracking_gate": gate,
-        }
+        vx, vy, wz = columns(np.add.reduce(state.velocities[sel], axis=1) / n[:, None])
+        cx, cy, cw = columns(state.command[sel])
+        ex, ey, ew = vx - cx, vy - cy, wz - cw
+        k_lin = np.exp((ex * ex + ey * ey) * self._lin[0])
+        k_yaw = np.exp(ew * ew * self._yaw[0])
+        gate = (k_lin * k_yaw - first_row(state.base[sel])) / first_row(state.denom[sel])
+        clipped = np.minimum(np.maximum(gate, 0.0), 1.0)
+        gate = np.where(first_row(state.moving[sel]), clipped, first_row(stepping))
+        out = np.array([k_lin, k_yaw, first_row(stepping), gate]).reshape(4, len(idx))
+        return dict(zip(_MEASURES, out, strict=True))
 
     def reward(self, state: WalkState, rows: Rows, idx: np.ndarray, info: Info, action):
         if self.reward_version == 1:
@@ -255,6 +253,9 @@ class WalkScenario(Scenario):
         r_yaw = np.exp(e[:, 2] * self._yaw[0]) * self._yaw[1]
         return r_lin + r_yaw, {"reward_linear": r_lin, "reward_yaw": r_yaw}
 
+
+#: The measurements of a step of reward v1 (``WalkScenario.measure``), in their order.
+_MEASURES = ("tracking_linear", "tracking_yaw", "stepping", "tracking_gate")
 
 #: ``last_step`` of a leg that has not stepped since reset.
 _NEVER = -(2**40)
