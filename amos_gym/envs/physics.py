@@ -87,6 +87,8 @@ class Physics:
         # each row's model (domain randomization may give a row its own, :mod:`.randomize`)
         self.models: list[mujoco.MjModel] | None = [model] * self.n
         self.batch: mujoco.batch.Batch | None = None
+        # each row's live qvel and warning counts (views into its MjData: read every step)
+        self._live = [(d.qvel, d.warning.number) for d in datas]
         n = self.n
         # One row (the single env): the buffers are (1, ...) views of its live MjData, so no
         # step copies them; several rows: (R, ...) copies, refreshed after each row's step.
@@ -231,13 +233,11 @@ class Physics:
             self.root[row] = d.qpos[a : a + 7]
             self.force[row] = d.actuator_force
             self.velocity[row] = d.actuator_velocity
-        qv = d.qvel
+        qv, counts = self._live[row]
         self.qvel2[row] = qv2 = qv @ qv
-        counts = d.warning.number
         bad = bool(counts[_WARN[0]] or counts[_WARN[1]] or counts[_WARN[2]])
         if bad:
-            for i in _WARN:  # cleared once reported
-                d.warning[i].number = 0
+            counts[_WARN] = 0  # cleared once reported
         self.unstable[row] = bad or not qv2 <= self.max_qvel2
 
     def _capture_batch(self, rows: np.ndarray | None, failed: np.ndarray | None = None) -> None:
