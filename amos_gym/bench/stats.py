@@ -6,6 +6,14 @@
   hand-set controller) at the nominal condition. Standing scores 0 and the paper's controller
   at nominal 1, as Atari scores are normalised by random and human play. The same (nominal)
   normalisers serve every condition and every snapshot.
+- **Resolved normaliser**: a task's normaliser is used only where the data resolve its
+  denominator, ``R_paper - R_stand > RESOLVE_SE * SE`` with ``SE = sqrt(SE_paper**2 +
+  SE_stand**2)`` and each contender's ``SE = std(ddof = 1) / sqrt(n)`` over its held-out
+  episodes at nominal (:data:`RESOLVE_SE` = 2; strictly above; an SE that cannot be estimated,
+  fewer than 2 episodes, resolves nothing). A task whose normaliser is not resolved (the paper
+  not clearly above standing) gets no normalised score: no score matrix, IQM, profile or
+  probability of improvement counts it, and its tables keep the raw returns only
+  (:func:`normalisers` says which tasks and why).
 - **Score matrices**: per contender, (runs = training seeds, tasks), over the tasks it runs
   (a contender that skips a task is aggregated over its own tasks; :class:`Scores` names them).
   An untrained contender (``paper``, ``stand``) is one run.
@@ -47,6 +55,9 @@ LOWER_KIND = "stand"
 CONFIDENCE = 0.95
 #: Thresholds of the performance profiles (normalised score).
 TAU = tuple(np.round(np.linspace(-0.5, 2.0, 51), 3).tolist())
+#: A task's normaliser is resolved only where ``R_paper - R_stand`` exceeds this many standard
+#: errors of that difference (:func:`normalisers`).
+RESOLVE_SE = 2.0
 
 
 # ---------------------------------------------------------------------------- the records
@@ -114,20 +125,56 @@ def by_job(recs: Iterable[Mapping[str, Any]]) -> dict[tuple[str, str], dict[Any,
 
 
 # ---------------------------------------------------------------------------- normalisation
+def mean_se(values: Iterable[float]) -> tuple[float, float, int]:
+    """``(mean, standard error, n)`` of the finite values: the SE is ``std(ddof = 1) /
+    sqrt(n)``, NaN below 2 values."""
+    mu, sd, n = mean_std(values)
+    return mu, float(sd / np.sqrt(n)) if n > 1 else float("nan"), n
+
+
+def resolved(gap: float, se: float, k: float = RESOLVE_SE) -> bool:
+    """Whether a normaliser's gap ``R_paper - R_stand`` is above ``k`` standard errors
+    (strictly; False where either is not finite)."""
+    return bool(np.isfinite(gap) and np.isfinite(se) and gap > k * se)
+
+
+def is_resolved(norm: Mapping[str, Any] | None) -> bool:
+    """Whether a task's normaliser (an entry of :func:`normalisers`) may normalise: it exists
+    and is resolved (a hand-made ``{"stand", "paper"}`` without ``resolved`` counts as one)."""
+    return norm is not None and bool(norm.get("resolved", True))
+
+
 def normalisers(cfg: Mapping[str, Any], recs: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
-    """``{task: {"stand": R_stand, "paper": R_paper}}`` at nominal, for the tasks that have both
-    (and where they differ)."""
+    """``{task: {"stand", "paper", "gap", "se", "stand_se", "paper_se", "stand_n", "paper_n",
+    "resolved"}}`` at nominal, for the tasks that have a record of both: the mean returns
+    ``R_stand``, ``R_paper`` over their held-out episodes, ``gap = R_paper - R_stand``, the
+    standard error of each mean (:func:`mean_se`), the gap's ``se`` (the two in quadrature) and
+    ``resolved``: ``gap > RESOLVE_SE * se`` (:func:`resolved`). Only a resolved normaliser
+    normalises (:func:`is_resolved`); the others say why a task has no score."""
     jobs, lower = by_job(recs), lower_contender(cfg)
     out: dict[str, Any] = {}
     for task in cfg["tasks"]:
         lo, hi = jobs.get((task, lower or "")), jobs.get((task, UPPER))
         if not lo or not hi:
             continue
-        rlo = episode_mean(next(iter(lo.values()))["conditions"]["nominal"]["metrics"])
-        rhi = episode_mean(next(iter(hi.values()))["conditions"]["nominal"]["metrics"])
-        if np.isfinite(rlo) and np.isfinite(rhi) and rhi != rlo:
-            out[task] = {"stand": rlo, "paper": rhi}
+        rlo, slo, nlo = mean_se(_returns(next(iter(lo.values()))))
+        rhi, shi, nhi = mean_se(_returns(next(iter(hi.values()))))
+        if not (np.isfinite(rlo) and np.isfinite(rhi)):
+            continue
+        gap, se = rhi - rlo, float(np.hypot(shi, slo))
+        out[task] = {"stand": rlo, "paper": rhi, "gap": gap, "se": se, "stand_se": slo,
+                     "paper_se": shi, "stand_n": nlo, "paper_n": nhi,
+                     "resolved": resolved(gap, se)}  # fmt: skip
     return out
+
+
+def _returns(rec: Mapping[str, Any]) -> list[float]:
+    return list(rec["conditions"]["nominal"]["metrics"].get("episode_return", []))
+
+
+def aggregated(cfg: Mapping[str, Any], norm: Mapping[str, Any]) -> list[str]:
+    """The tasks that every aggregate over tasks is over: those with a resolved normaliser."""
+    return [t for t in cfg["tasks"] if is_resolved(norm.get(t))]
 
 
 def normalise(value: float | np.ndarray, norm: Mapping[str, float]) -> Any:
@@ -137,8 +184,10 @@ def normalise(value: float | np.ndarray, norm: Mapping[str, float]) -> Any:
 
 @dataclass
 class Scores:
-    """A contender's normalised scores, ``values[run, task]``; ``missing`` says what was left
-    out (tasks without normaliser or record, seeds without a record on every task)."""
+    """A contender's normalised scores, ``values[run, task]``; ``all_tasks``: whether it has
+    every task with a resolved normaliser (:func:`aggregated`); ``missing`` says what was left
+    out (tasks without normaliser or record, seeds without a record on every task),
+    ``excluded`` names its tasks whose normaliser is not resolved."""
 
     contender: str
     tasks: list[str]
@@ -146,6 +195,7 @@ class Scores:
     values: np.ndarray
     all_tasks: bool
     missing: list[str] = field(default_factory=list)
+    excluded: list[str] = field(default_factory=list)
 
 
 def _metrics_at(rec: Mapping[str, Any], condition: str, budget: int | None) -> Any:
@@ -164,10 +214,14 @@ def scores(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]],
     for cname, c in cfg["contenders"].items():
         if budget is not None and not trains(cfg, cname):
             continue
-        tasks, missing, table = [], [], {}
+        tasks, missing, excluded, table = [], [], [], {}
         for task in c["tasks"]:
             if task not in norm:
                 missing.append(f"{task}: no normaliser")
+                continue
+            if not is_resolved(norm[task]):
+                excluded.append(task)
+                missing.append(f"{task}: normaliser not resolved")
                 continue
             per = {}
             for seed, r in (jobs.get((task, cname)) or {}).items():
@@ -189,7 +243,8 @@ def scores(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]],
         if not seeds:
             continue
         vals = np.array([[table[t][s] for t in tasks] for s in seeds], dtype=float)
-        out[cname] = Scores(cname, tasks, seeds, vals, set(tasks) == set(cfg["tasks"]), missing)
+        out[cname] = Scores(cname, tasks, seeds, vals, set(tasks) == set(aggregated(cfg, norm)),
+                            missing, excluded)  # fmt: skip
     return out
 
 
@@ -294,14 +349,15 @@ def profile(values: np.ndarray, tau: Sequence[float] = TAU, reps: int = 2000,
 # ---------------------------------------------------------------------------- everything
 def _matrix(s: Scores) -> dict[str, Any]:
     return {"tasks": s.tasks, "seeds": s.seeds, "values": s.values.tolist(),
-            "all_tasks": s.all_tasks, "missing": s.missing}  # fmt: skip
+            "all_tasks": s.all_tasks, "missing": s.missing, "excluded": s.excluded}  # fmt: skip
 
 
 def summary(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]],
             norm: Mapping[str, Any]) -> dict[str, Any]:  # fmt: skip
     """``{task: {contender: {"over", "seeds", "conditions": {cond: {metric: {"mean", "std",
     "n"}}}, "training": {...}}}}``: over seeds (ddof 1) of the job means for trained
-    contenders, over episodes (ddof 1) for untrained ones; ``score`` is the normalised return."""
+    contenders, over episodes (ddof 1) for untrained ones; ``score`` is the normalised return
+    (on the tasks with a resolved normaliser only)."""
     jobs, out = by_job(recs), {}
     for task in cfg["tasks"]:
         out[task] = {}
@@ -321,7 +377,7 @@ def summary(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]],
                                 if cond in r["conditions"]]  # fmt: skip
                     mu, sd, n = mean_std(vals)
                     per[m] = {"mean": mu, "std": sd, "n": n}
-                if task in norm and "episode_return" in per:
+                if is_resolved(norm.get(task)) and "episode_return" in per:
                     r = per["episode_return"]
                     scale = abs(norm[task]["paper"] - norm[task]["stand"])
                     per["score"] = {"mean": float(normalise(r["mean"], norm[task])),
@@ -344,8 +400,13 @@ def compute(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]], reps: int
     res: dict[str, Any] = {
         "reps": reps, "seed": seed, "confidence": CONFIDENCE,
         "normalisation": {"lower": lower_contender(cfg), "upper": UPPER, "condition": "nominal",
-                          "tasks": norm,
-                          "unnormalised": [t for t in cfg["tasks"] if t not in norm]},
+                          "resolve_se": RESOLVE_SE, "tasks": norm,
+                          "unnormalised": [t for t in cfg["tasks"] if t not in norm],
+                          "unresolved": [t for t in norm if not is_resolved(norm[t])],
+                          "aggregated": aggregated(cfg, norm),
+                          # contenders with no task to aggregate over (no score matrix)
+                          "no_aggregate": [c for c, v in cfg["contenders"].items()
+                                           if not set(v["tasks"]) & set(aggregated(cfg, norm))]},
         "summary": summary(cfg, recs, norm),
         "scores": {}, "iqm": {}, "improvement": {}, "per_task": {}, "profiles": {},
         "snapshots": {}, "per_task_snapshots": {},
@@ -376,7 +437,8 @@ def compute(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]], reps: int
                 for t in cfg["tasks"]
             }  # fmt: skip
             res["profiles"] = {"tau": list(TAU), "condition": cond,
-                               "contenders": {c: profile(s.values, TAU, reps, seed)
+                               "contenders": {c: {**profile(s.values, TAU, reps, seed),
+                                                  "task_names": s.tasks}
                                               for c, s in sc.items()}}  # fmt: skip
     budgets = sorted({p["budget"] for r in recs for p in points(r)} if recs else set())
     for b in budgets:
@@ -389,7 +451,7 @@ def compute(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]], reps: int
             }
     jobs = by_job(recs)
     for task in cfg["tasks"]:
-        if task not in norm:
+        if not is_resolved(norm.get(task)):
             continue
         res["per_task_snapshots"][task] = {}
         for cname in cfg["contenders"]:

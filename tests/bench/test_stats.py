@@ -87,7 +87,12 @@ def test_scores_over_the_tasks_a_contender_runs() -> None:
             _rec("a", "cmaes", 0, [25.0, 25.0], "cmaes"),
             _rec("a", "cmaes", 1, [15.0, 15.0], "cmaes")]  # fmt: skip
     norm = stats.normalisers(cfg, recs)
-    assert norm == {"a": {"stand": 10.0, "paper": 20.0}, "b": {"stand": 0.0, "paper": 5.0}}
+    assert {t: (v["stand"], v["paper"]) for t, v in norm.items()} == {
+        "a": (10.0, 20.0),
+        "b": (0.0, 5.0),
+    }
+    assert norm["b"]["se"] == pytest.approx(1.0) and norm["a"]["se"] == 0.0
+    assert norm["a"]["resolved"] and norm["b"]["resolved"]
     sc = stats.scores(cfg, recs, norm)
     assert sc["stand"].values.tolist() == [[0.0, 0.0]]
     assert sc["paper"].values.tolist() == [[1.0, 1.0]]
@@ -99,3 +104,71 @@ def test_scores_over_the_tasks_a_contender_runs() -> None:
         np.std([4.0, 6.0], ddof=1))  # fmt: skip
     assert summ["a"]["cmaes"]["conditions"]["nominal"]["episode_return"]["std"] == pytest.approx(
         np.std([25.0, 15.0], ddof=1))  # fmt: skip
+
+
+def _unresolved_case(paper_b: list[float]) -> tuple[dict, list[dict]]:
+    """Task ``a`` clear (paper 10 above stand, no spread); on ``b`` the paper's episodes are
+    ``paper_b`` against a stand at 0."""
+    cfg = {"tasks": {"a": {}, "b": {}}, "train_seeds": [0, 1, 2],
+           "contenders": {"stand": {"kind": "stand", "tasks": ["a", "b"]},
+                          "paper": {"kind": "paper", "tasks": ["a", "b"]},
+                          "walker": {"kind": "paper", "tasks": ["b"]},
+                          "cmaes": {"kind": "cmaes", "tasks": ["a", "b"]}}}  # fmt: skip
+    recs = [_rec("a", "stand", None, [10.0, 10.0], "stand"),
+            _rec("b", "stand", None, [0.0, 0.0, 0.0, 0.0], "stand"),
+            _rec("a", "paper", None, [20.0, 20.0], "paper"),
+            _rec("b", "paper", None, paper_b, "paper"),
+            _rec("b", "walker", None, [500.0, 500.0], "paper")]  # fmt: skip
+    for seed, (ra, rb) in enumerate([(25.0, 900.0), (15.0, -300.0), (22.0, 40.0)]):
+        recs += [_rec("a", "cmaes", seed, [ra, ra], "cmaes"),
+                 _rec("b", "cmaes", seed, [rb, rb], "cmaes")]  # fmt: skip
+    return cfg, recs
+
+
+def test_the_resolution_rule_flips_at_two_standard_errors() -> None:
+    """gap > 2 SE, SE = std(ddof 1) / sqrt(n) (here of [m - d, m + d]: d), stand's own in
+    quadrature; just above resolves, just below (and at) does not."""
+    assert stats.RESOLVE_SE == 2.0
+    for mean, want in ((2.02, True), (2.0, False), (1.98, False)):
+        _, recs = _unresolved_case([mean - 1.0, mean + 1.0])
+        norm = stats.normalisers(_unresolved_case([0.0])[0], recs)["b"]
+        assert norm["se"] == pytest.approx(1.0) and norm["gap"] == pytest.approx(mean)
+        assert norm["resolved"] is want, mean
+    # stand's SE counts: the same gap with a spread stand (SE 1 each: sqrt 2 together)
+    cfg, recs = _unresolved_case([1.5, 3.5])  # gap 2.5, paper's SE 1: resolved alone
+    assert stats.normalisers(cfg, recs)["b"]["resolved"]
+    recs[1] = _rec("b", "stand", None, [-1.0, 1.0], "stand")  # stand's SE 1
+    norm = stats.normalisers(cfg, recs)["b"]
+    assert norm["se"] == pytest.approx(np.sqrt(2.0)) and norm["gap"] == pytest.approx(2.5)
+    assert not norm["resolved"]  # 2.5 < 2 sqrt(2)
+    assert stats.resolved(2.5, 1.0) and not stats.resolved(2.5, np.sqrt(2.0))
+    assert not stats.resolved(5.0, float("nan"))  # one episode: no SE, nothing resolved
+
+
+def test_an_unresolved_task_gets_no_score_and_no_aggregate_counts_it() -> None:
+    cfg, recs = _unresolved_case([-1.0, 4.0])  # gap 1.5, SE 2.5: barely above stand
+    norm = stats.normalisers(cfg, recs)
+    assert norm["a"]["resolved"] and not norm["b"]["resolved"]
+    assert stats.aggregated(cfg, norm) == ["a"]
+    sc = stats.scores(cfg, recs, norm)
+    assert sc["cmaes"].tasks == ["a"] and sc["cmaes"].all_tasks
+    assert sc["cmaes"].excluded == ["b"] and "b: normaliser not resolved" in sc["cmaes"].missing
+    assert "walker" not in sc  # it runs b only
+    summ = stats.summary(cfg, recs, norm)
+    assert "score" not in summ["b"]["cmaes"]["conditions"]["nominal"]
+    assert summ["b"]["walker"]["conditions"]["nominal"]["episode_return"]["mean"] == 500.0
+    assert summ["a"]["cmaes"]["conditions"]["nominal"]["score"]["mean"] == pytest.approx(
+        np.mean([1.5, 0.5, 1.2]))  # fmt: skip
+    res = stats.compute(cfg, recs, reps=100)
+    alone = stats.iqm_ci(np.array([[1.5], [0.5], [1.2]]), reps=100)  # task a's scores alone
+    assert res["iqm"]["nominal"]["cmaes"] == {**alone, "task_names": ["a"], "all_tasks": True}
+    assert res["improvement"]["nominal"]["cmaes"]["task_names"] == ["a"]
+    assert res["profiles"]["contenders"]["cmaes"]["task_names"] == ["a"]
+    assert set(res["per_task"]["nominal"]["b"]) == set() and "b" not in res["per_task_snapshots"]
+    n = res["normalisation"]
+    assert n["unresolved"] == ["b"] and n["aggregated"] == ["a"] and n["no_aggregate"] == ["walker"]
+    assert n["resolve_se"] == stats.RESOLVE_SE and n["tasks"]["b"]["gap"] == pytest.approx(1.5)
+    # the same records with b clear: b counts again (the test can fail)
+    cfg, recs = _unresolved_case([400.0, 420.0])
+    res = stats.compute(cfg, recs, reps=100)
+    assert res["iqm"]["nominal"]["cmaes"]["task_names"] == ["a", "b"]
