@@ -74,7 +74,9 @@ DESIGN = """\
   normalised per task so that standing still (`stand`) scores 0 and the paper's controller at
   nominal 1; the interquartile mean over training seeds and tasks with 95 % stratified-bootstrap
   confidence intervals, performance profiles and the probability of improvement over the paper.
-  A finding is stated only where its interval shows it."""
+  A task is scored only where the paper's controller is resolvably above standing (the rule
+  under Normalisation); the aggregates leave the other tasks out and say so. A finding is
+  stated only where its interval shows it."""
 
 
 def _kv(d: Mapping[str, Any] | None) -> str:
@@ -194,12 +196,7 @@ def protocol(res: Mapping[str, Any]) -> list[str]:
               f"R_{norm['lower']}): R its mean held-out return, R_{norm['lower']} and "
               f"R_{norm['upper']} the mean returns of `{norm['lower']}` and `{norm['upper']}` at "
               "nominal, the same for every condition and snapshot:", ""]  # fmt: skip
-    lines += _table(["task", f"R_{norm['lower']}", f"R_{norm['upper']}"],
-                    [[t, f"{v['stand']:.2f}", f"{v['paper']:.2f}"]
-                     for t, v in norm["tasks"].items()])  # fmt: skip
-    if norm["unnormalised"]:
-        lines += ["", f"Not normalised (no record of both): {', '.join(norm['unnormalised'])}."]
-    return lines
+    return lines + report.normalisation(res["statistics"])
 
 
 def reads(cfg: Mapping[str, Any], task: str, groups: Sequence[str]) -> str:

@@ -7,8 +7,10 @@ contender's table cell is the mean ± std (``ddof = 1``) of those over its train
 untrained contender (``paper``, ``stand``) is one job, its ± is the std over the episodes
 (``ddof = 1``) and its return spread has its own column. Scores are normalised per task
 (``stand`` 0, ``paper`` at nominal 1) and aggregated as the IQM with 95 % stratified-bootstrap
-CIs. The report reads only the results folder (``config.yaml``'s resolved config, ``eval/``,
-``train/``, ``starts.json``), so it works on a partial run.
+CIs, over the tasks whose normaliser is resolved (:data:`.stats.RESOLVE_SE`; the others keep
+their raw returns, :func:`normalisation` says which and why). The report reads only the
+results folder (``config.yaml``'s resolved config, ``eval/``, ``train/``, ``starts.json``), so
+it works on a partial run.
 """
 
 from __future__ import annotations
@@ -29,8 +31,12 @@ import numpy as np
 from amos_gym.bench import stats
 from amos_gym.records import atomic_write, code_version, write_json
 
-#: ``results.json``'s format version: 2 adds ``statistics`` (``results``: the summary, ddof 1).
-FORMAT_VERSION = 2
+#: ``results.json``'s format version: 2 adds ``statistics`` (``results``: the summary, ddof 1);
+#: 3 the normalisers' gap, its standard error and ``resolved`` (unresolved tasks unscored).
+FORMAT_VERSION = 3
+
+#: The score cell of a task whose normaliser is not resolved (or missing).
+NOT_NORMALISED = "not normalised (see Normalisation)"
 
 #: Table columns: metric -> (heading, scale, format).
 COLUMNS: dict[str, tuple[str, float, str]] = {
@@ -228,12 +234,14 @@ def task_table(cfg: Mapping[str, Any], st: Mapping[str, Any], task: str) -> list
             "train wall (s)"]  # fmt: skip
     lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     per_task = st["per_task"].get("nominal", {}).get(task, {})
+    scored = stats.is_resolved(st["normalisation"]["tasks"].get(task))
     for cname, e in summ.items():
         nom = e["conditions"].get("nominal", {})
         ret = nom.get("episode_return")
         seeds_col, ep_col = (_pm(ret, 1, "{:.1f}"), "-") if e["over"] == "seeds" else (
             _f(ret["mean"], "{:.1f}") if ret else "-", _pm(ret, 1, "{:.1f}"))  # fmt: skip
-        cells = [_row_name(cfg, cname), seeds_col, ep_col, _ci(per_task.get(cname))]
+        cells = [_row_name(cfg, cname), seeds_col, ep_col,
+                 _ci(per_task.get(cname)) if scored else NOT_NORMALISED]  # fmt: skip
         cells += [_pm(nom.get(m), sc, f) for m, (_, sc, f) in cols.items()]
         tr = e["training"]
         budget = cfg["contenders"][cname].get("budgets", {}).get(task) or tr["budget"]["mean"]
@@ -263,7 +271,8 @@ def table(cfg: Mapping[str, Any], st: Mapping[str, Any]) -> str:
     un = st["normalisation"]["unnormalised"]
     if un:
         lines += [f"No normalised score on {', '.join(un)}: `stand` or `paper` has no record "
-                  "there (or their returns are equal).", ""]  # fmt: skip
+                  "there.", ""]  # fmt: skip
+    lines += [aggregates_note(st), ""]
     snaps = st["snapshots"]
     budgets = sorted({int(b) for v in snaps.values() for b in v})
     if budgets:
@@ -291,15 +300,16 @@ def table(cfg: Mapping[str, Any], st: Mapping[str, Any]) -> str:
             "",
             "### Probability of improvement over the paper [95 % CI]",
             "",
-            "| contender | " + " | ".join(conds) + " |",
-            "|" + "---|" * (len(conds) + 1),
+            "| contender | " + " | ".join(conds) + " | tasks |",
+            "|" + "---|" * (len(conds) + 2),
         ]
         names = list(dict.fromkeys(c for cond in conds for c in st["improvement"][cond]))
         for cname in names:
+            e0 = next(st["improvement"][c][cname] for c in conds if cname in st["improvement"][c])
             lines.append(
                 f"| {_row_name(cfg, cname)} | "
                 + " | ".join(_ci(st["improvement"][c].get(cname)) for c in conds)
-                + " |"
+                + f" | {', '.join(e0['task_names'])} |"
             )
         lines += ["", "### Robustness: task return under each condition (± as above)", ""]
     for task in cfg["tasks"]:
@@ -315,6 +325,70 @@ def table(cfg: Mapping[str, Any], st: Mapping[str, Any]) -> str:
             lines.append(f"| {_row_name(cfg, cname)} | " + " | ".join(cells) + " |")
         lines.append("")
     return "\n".join(lines).rstrip() + "\n"
+
+
+# ---------------------------------------------------------------------------- normalisation
+def _num(v: Any) -> str:
+    return _f(v, "{:.2f}") if isinstance(v, int | float) else "-"
+
+
+def rule_sentence(st: Mapping[str, Any]) -> str:
+    """The sentence that states the rule of :func:`.stats.normalisers` and names the tasks whose
+    normaliser it does not resolve, with their numbers."""
+    norm = st["normalisation"]
+    lo, hi, k = norm["lower"], norm["upper"], norm["resolve_se"]
+    rule = (f"A task's normaliser is resolved only where R_{hi} - R_{lo} > {k:g} SE, SE = "
+            f"sqrt(SE_{hi}^2 + SE_{lo}^2) with each SE the std (ddof 1) over the contender's "
+            "held-out episodes at nominal / sqrt(n); a task whose normaliser is not resolved "
+            "gets no normalised score, its tables keep the raw returns and no aggregate over "
+            "tasks (IQM, performance profiles, probability of improvement) counts it")  # fmt: skip
+    un = [(t, norm["tasks"][t]) for t in norm["unresolved"]]
+    if not un:
+        return rule + ": every task's normaliser is resolved."
+    which = "; ".join(f"{t} (R_{lo} {_num(v['stand'])}, R_{hi} {_num(v['paper'])}, gap "
+                      f"{_num(v['gap'])}, SE {_num(v['se'])}, {k:g} SE {_num(k * v['se'])})"
+                      for t, v in un)  # fmt: skip
+    return f"{rule}: not resolved on {which}."
+
+
+def normalisation(st: Mapping[str, Any]) -> list[str]:
+    """The normalisers per task (R_stand, R_paper, the gap, its SE, whether it is resolved) and
+    :func:`rule_sentence`."""
+    norm = st["normalisation"]
+    lo, hi, k = norm["lower"], norm["upper"], norm["resolve_se"]
+    head = ["task", f"R_{lo}", f"R_{hi}", f"gap R_{hi} - R_{lo}", "SE of the gap", f"{k:g} SE",
+            "resolved"]  # fmt: skip
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for t, v in norm["tasks"].items():
+        cells = [t, _num(v["stand"]), _num(v["paper"]), _num(v["gap"]), _num(v["se"]),
+                 _num(k * v["se"]), "yes" if v["resolved"] else "**no**"]  # fmt: skip
+        lines.append("| " + " | ".join(cells) + " |")
+    lines += ["", rule_sentence(st)]
+    if norm["unnormalised"]:
+        lines += ["", f"Not normalised (no record of both): {', '.join(norm['unnormalised'])}."]
+    return lines
+
+
+def aggregates_note(st: Mapping[str, Any]) -> str:
+    """Which tasks every aggregate over tasks is over, which it leaves out and why, and the
+    contenders it has no row for."""
+    norm = st["normalisation"]
+    left = norm["unresolved"] + norm["unnormalised"]
+    if not norm["aggregated"]:
+        return (f"No aggregate over tasks: no task's normaliser is resolved ({', '.join(left)}: "
+                "see Normalisation); the task tables hold the raw returns.")  # fmt: skip
+    out = (f"Every aggregate over tasks below (IQM per snapshot and per condition, performance "
+           f"profiles, probability of improvement) is over the tasks whose normaliser is "
+           f"resolved, {', '.join(norm['aggregated'])} (a contender that runs some of them: over "
+           "those, its tasks column says which)")  # fmt: skip
+    if left:
+        out += f"; it leaves out {', '.join(left)} (no normalised score: see Normalisation)"
+    none = norm["no_aggregate"]
+    if none:
+        out += (f"; {', '.join(none)} {'runs' if len(none) == 1 else 'run'} none of them and "
+                f"{'has' if len(none) == 1 else 'have'} no aggregate (raw returns in the task "
+                "tables)")  # fmt: skip
+    return out + "."
 
 
 # ---------------------------------------------------------------------------- findings
@@ -333,7 +407,8 @@ def findings(st: Mapping[str, Any], min_seeds: int = MIN_SEEDS) -> list[str]:
     only where the 95 % CI excludes it, "no difference shown" where it contains it. Untrained
     contenders (one run) have no interval: their sentences (at nominal) state the score and no
     comparison; a contender with fewer than ``min_seeds`` training seeds (a run not finished)
-    gets its estimate and no comparison."""
+    gets its estimate and no comparison. A task whose normaliser is not resolved has no score:
+    no finding cites one; one sentence per such task says so."""
     out = []
     for cond, per in st["iqm"].items():
         where = "at nominal" if cond == "nominal" else f"under {cond}"
@@ -377,6 +452,13 @@ def findings(st: Mapping[str, Any], min_seeds: int = MIN_SEEDS) -> list[str]:
             out.append(f"{est}: the paper improves on {cname} (95 % CI below 0.5).")
         else:
             out.append(f"{est}: no difference shown (95 % CI contains 0.5).")
+    norm = st.get("normalisation") or {}
+    for task in norm.get("unresolved", []):
+        v, k = norm["tasks"][task], norm["resolve_se"]
+        out.append(f"No score on {task}: its normaliser is not resolved (R_{norm['upper']} - "
+                   f"R_{norm['lower']} = {v['gap']:.2f}, not above {k:g} SE = "
+                   f"{k * v['se']:.2f}); no finding rests on it, and its contenders' raw returns "
+                   "are in its task table.")  # fmt: skip
     return out
 
 
@@ -510,8 +592,9 @@ def profiles_figure(cfg: Mapping[str, Any], st: Mapping[str, Any]) -> Any:
         ax.plot(tau, p["profile"], color=colour[cname], label=cname)
         ax.fill_between(tau, p["ci"][0], p["ci"][1], color=colour[cname], alpha=0.2, lw=0)
     ax.axvline(1, color="k", ls="--", lw=0.8, label="paper (nominal) = 1")
+    agg = ", ".join((st.get("normalisation") or {}).get("aggregated") or [])
     ax.set(xlabel="normalised score τ", ylabel="fraction of runs with score > τ",
-           title="Performance profiles at nominal (band: 95 % CI)")  # fmt: skip
+           title=f"Performance profiles at nominal (band: 95 % CI)\nover {agg}")  # fmt: skip
     _legend_outside(fig, ax)
     fig.tight_layout()
     return fig
@@ -700,7 +783,8 @@ def write(cfg: Mapping[str, Any], out: str | Path, command: str | None = None,
         "jobs": recs,
     }
     write_json(out / "results.json", results, indent=None)  # compact: every episode is in it
-    md = [*header(results), table(cfg, st), "## Findings", ""]
+    md = [*header(results), "## Normalisation", "", *normalisation(st), "", table(cfg, st),
+          "## Findings", ""]  # fmt: skip
     md += [f"- {s}" for s in results["findings"]]
     atomic_write(out / "table.md", "\n".join(md) + "\n")
     plots(cfg, st, cur, out)

@@ -173,6 +173,56 @@ def test_report_survives_a_partial_run(folder) -> None:
     assert "(the tasks it runs)" in " ".join(res["findings"])
 
 
+def test_report_leaves_out_a_task_whose_normaliser_is_not_resolved(folder) -> None:
+    """The paper barely above standing on wd08_walk (gap 5, SE 7.4): no score there, every
+    aggregate over wd06_walk alone, and the table, the findings and the page say so."""
+    from amos_gym.bench import doc, report, stats
+
+    cfg, out = folder
+    f = out / "eval" / "wd08_walk" / "paper" / "paper.json"
+    rec = json.loads(f.read_text())
+    rec["conditions"]["nominal"]["metrics"]["episode_return"] = [175.0, 195.0, 170.0, 200.0]
+    f.write_text(json.dumps(rec))
+    res = report.write(cfg, out, reps=100)
+    st = res["statistics"]
+    norm = st["normalisation"]["tasks"]
+    se = np.std([175.0, 195.0, 170.0, 200.0], ddof=1) / 2  # stand's own SE is 0.5 here
+    assert norm["wd08_walk"]["gap"] == pytest.approx(185.0 - norm["wd08_walk"]["stand"])
+    assert norm["wd08_walk"]["se"] == pytest.approx(np.hypot(se, norm["wd08_walk"]["stand_se"]))
+    assert not norm["wd08_walk"]["resolved"] and norm["wd06_walk"]["resolved"]
+    assert st["normalisation"]["unresolved"] == ["wd08_walk"]
+    for cond in ("nominal", "randomized"):
+        for c, e in st["iqm"][cond].items():
+            assert e["task_names"] == ["wd06_walk"] and e["all_tasks"], (cond, c)
+        for e in st["improvement"][cond].values():
+            assert e["task_names"] == ["wd06_walk"]
+    for v in st["snapshots"].values():
+        assert all(e["task_names"] == ["wd06_walk"] for e in v.values())
+    # the aggregate is the one of the resolved task alone
+    alone = st["per_task"]["nominal"]["wd06_walk"]["cmaes"]
+    assert st["iqm"]["nominal"]["cmaes"]["iqm"] == alone["iqm"]
+    assert st["iqm"]["nominal"]["cmaes"]["ci"] == alone["ci"]
+    assert not st["per_task"]["nominal"]["wd08_walk"] and set(st["per_task_snapshots"]) == {
+        "wd06_walk"}  # fmt: skip
+    assert "score" not in st["summary"]["wd08_walk"]["cmaes"]["conditions"]["nominal"]
+    text = (out / "table.md").read_text()
+    w08 = text[text.index("### wd08_walk") : text.index("### Score IQM")]
+    assert w08.count(report.NOT_NORMALISED) == 4 and "(one run)" not in w08
+    r0 = f"{norm['wd08_walk']['stand']:.2f}"
+    assert f"| wd08_walk | {r0} | 185.00 |" in text and "| **no** |" in text
+    assert f"not resolved on wd08_walk (R_stand {r0}, R_paper 185.00, gap " in text
+    assert "is over the tasks whose normaliser is resolved, wd06_walk (" in text
+    assert "it leaves out wd08_walk (no normalised score: see Normalisation)" in text
+    assert "| cmaes | 1" in text and "| wd06_walk |" in text  # the improvement table's tasks
+    fs = res["findings"]
+    assert any(s.startswith("No score on wd08_walk: its normaliser is not resolved") for s in fs)
+    assert not any("wd08_walk" in s for s in fs if "IQM" in s or "scores" in s or "P(" in s)
+    page = doc.render(out, out.parent / "benchmark.md")
+    n = page[page.index("### Normalisation") : page.index("## Results")]
+    assert f"R_paper - R_stand > {stats.RESOLVE_SE:g} SE" in n and "not resolved on wd08_walk" in n
+    assert "| gap R_paper - R_stand | SE of the gap | 2 SE | resolved |" in n
+
+
 def _st(cis: dict[str, tuple[float, float, float]]) -> dict[str, Any]:
     iqm = {c: {"iqm": v, "ci": [lo, hi], "runs": 5, "task_names": ["t"], "all_tasks": True}
            for c, (v, lo, hi) in cis.items()}  # fmt: skip
