@@ -340,8 +340,10 @@ def rule_sentence(st: Mapping[str, Any]) -> str:
     rule = (f"A task's normaliser is resolved only where R_{hi} - R_{lo} > {k:g} SE, SE = "
             f"sqrt(SE_{hi}^2 + SE_{lo}^2) with each SE the std (ddof 1) over the contender's "
             "held-out episodes at nominal / sqrt(n); a task whose normaliser is not resolved "
-            "gets no normalised score, its tables keep the raw returns and no aggregate over "
-            "tasks (IQM, performance profiles, probability of improvement) counts it")  # fmt: skip
+            "gets no normalised score, its tables keep the raw returns and no aggregate of "
+            "scores over tasks (IQM, performance profiles) counts it; the probability of "
+            "improvement, which compares runs per task and needs no normaliser, counts every "
+            "task")  # fmt: skip
     un = [(t, norm["tasks"][t]) for t in norm["unresolved"]]
     if not un:
         return rule + ": every task's normaliser is resolved."
@@ -377,8 +379,8 @@ def aggregates_note(st: Mapping[str, Any]) -> str:
     if not norm["aggregated"]:
         return (f"No aggregate over tasks: no task's normaliser is resolved ({', '.join(left)}: "
                 "see Normalisation); the task tables hold the raw returns.")  # fmt: skip
-    out = (f"Every aggregate over tasks below (IQM per snapshot and per condition, performance "
-           f"profiles, probability of improvement) is over the tasks whose normaliser is "
+    out = (f"Every aggregate of scores over tasks below (IQM per snapshot and per condition, "
+           f"performance profiles) is over the tasks whose normaliser is "
            f"resolved, {', '.join(norm['aggregated'])} (a contender that runs some of them: over "
            "those, its tasks column says which)")  # fmt: skip
     if left:
@@ -386,9 +388,13 @@ def aggregates_note(st: Mapping[str, Any]) -> str:
     none = norm["no_aggregate"]
     if none:
         out += (f"; {', '.join(none)} {'runs' if len(none) == 1 else 'run'} none of them and "
-                f"{'has' if len(none) == 1 else 'have'} no aggregate (raw returns in the task "
-                "tables)")  # fmt: skip
-    return out + "."
+                f"{'has' if len(none) == 1 else 'have'} no aggregate of scores (raw returns in "
+                "the task tables)")  # fmt: skip
+    return out + (
+        ". The probability of improvement over the paper needs no normaliser (it "
+        "compares runs per task): it is over every task of a contender that the paper "
+        "runs too, its tasks column says which."
+    )
 
 
 # ---------------------------------------------------------------------------- findings
@@ -408,7 +414,8 @@ def findings(st: Mapping[str, Any], min_seeds: int = MIN_SEEDS) -> list[str]:
     contenders (one run) have no interval: their sentences (at nominal) state the score and no
     comparison; a contender with fewer than ``min_seeds`` training seeds (a run not finished)
     gets its estimate and no comparison. A task whose normaliser is not resolved has no score:
-    no finding cites one; one sentence per such task says so."""
+    no finding cites one (the probability of improvement, rank-based, counts its raw returns);
+    one sentence per such task says so."""
     out = []
     for cond, per in st["iqm"].items():
         where = "at nominal" if cond == "nominal" else f"under {cond}"
@@ -445,7 +452,8 @@ def findings(st: Mapping[str, Any], min_seeds: int = MIN_SEEDS) -> list[str]:
         if runs.get(cname, 0) < max(2, min_seeds):
             continue
         p, (lo, hi) = e["p"], e["ci"]
-        est = f"P({cname} > paper) = {p:.2f} [{lo:.2f}, {hi:.2f}] at nominal"
+        on = f" on {', '.join(e['task_names'])}" if e.get("task_names") else ""
+        est = f"P({cname} > paper) = {p:.2f} [{lo:.2f}, {hi:.2f}] at nominal{on}"
         if lo > 0.5:
             out.append(f"{est}: {cname} improves on the paper (95 % CI above 0.5).")
         elif hi < 0.5:
@@ -457,8 +465,9 @@ def findings(st: Mapping[str, Any], min_seeds: int = MIN_SEEDS) -> list[str]:
         v, k = norm["tasks"][task], norm["resolve_se"]
         out.append(f"No score on {task}: its normaliser is not resolved (R_{norm['upper']} - "
                    f"R_{norm['lower']} = {v['gap']:.2f}, not above {k:g} SE = "
-                   f"{k * v['se']:.2f}); no finding rests on it, and its contenders' raw returns "
-                   "are in its task table.")  # fmt: skip
+                   f"{k * v['se']:.2f}); no finding on scores rests on it (the probability of "
+                   "improvement counts it, on raw returns), and its contenders' raw returns are "
+                   "in its task table.")  # fmt: skip
     return out
 
 

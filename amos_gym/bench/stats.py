@@ -11,9 +11,10 @@
   SE_stand**2)`` and each contender's ``SE = std(ddof = 1) / sqrt(n)`` over its held-out
   episodes at nominal (:data:`RESOLVE_SE` = 2; strictly above; an SE that cannot be estimated,
   fewer than 2 episodes, resolves nothing). A task whose normaliser is not resolved (the paper
-  not clearly above standing) gets no normalised score: no score matrix, IQM, profile or
-  probability of improvement counts it, and its tables keep the raw returns only
-  (:func:`normalisers` says which tasks and why).
+  not clearly above standing) gets no normalised score: no score matrix, IQM or profile
+  counts it, and its tables keep the raw returns only (:func:`normalisers` says which tasks and
+  why). The probability of improvement needs no normaliser (it compares runs per task, so any
+  positive rescaling of a task leaves it unchanged): it runs on the raw returns of every task.
 - **Score matrices**: per contender, (runs = training seeds, tasks), over the tasks it runs
   (a contender that skips a task is aggregated over its own tasks; :class:`Scores` names them).
   An untrained contender (``paper``, ``stand``) is one run.
@@ -417,10 +418,13 @@ def compute(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]], reps: int
         res["iqm"][cond] = {c: {**iqm_ci(s.values, reps, seed), "task_names": s.tasks,
                                 "all_tasks": s.all_tasks}
                             for c, s in sc.items()}  # fmt: skip
-        ref = sc.get(UPPER)
+        # the probability of improvement is per task and rank-based, so it needs no
+        # normaliser: it runs on the raw returns of every task with a record of both
+        raw = scores(cfg, recs, {t: {"stand": 0.0, "paper": 1.0} for t in norm}, cond)
+        ref = raw.get(UPPER)
         res["improvement"][cond] = {}
         if ref is not None:
-            for c, s in sc.items():
+            for c, s in raw.items():
                 if c == UPPER:
                     continue
                 shared = [t for t in s.tasks if t in ref.tasks]

@@ -194,8 +194,8 @@ def test_report_leaves_out_a_task_whose_normaliser_is_not_resolved(folder) -> No
     for cond in ("nominal", "randomized"):
         for c, e in st["iqm"][cond].items():
             assert e["task_names"] == ["wd06_walk"] and e["all_tasks"], (cond, c)
-        for e in st["improvement"][cond].values():
-            assert e["task_names"] == ["wd06_walk"]
+        # the probability of improvement needs no normaliser: wd08_walk counts, on raw returns
+        assert st["improvement"][cond]["cmaes"]["task_names"] == ["wd06_walk", "wd08_walk"]
     for v in st["snapshots"].values():
         assert all(e["task_names"] == ["wd06_walk"] for e in v.values())
     # the aggregate is the one of the resolved task alone
@@ -213,10 +213,11 @@ def test_report_leaves_out_a_task_whose_normaliser_is_not_resolved(folder) -> No
     assert f"not resolved on wd08_walk (R_stand {r0}, R_paper 185.00, gap " in text
     assert "is over the tasks whose normaliser is resolved, wd06_walk (" in text
     assert "it leaves out wd08_walk (no normalised score: see Normalisation)" in text
-    assert "| cmaes | 1" in text and "| wd06_walk |" in text  # the improvement table's tasks
+    assert "| wd06_walk, wd08_walk |" in text  # the improvement table's tasks column
     fs = res["findings"]
     assert any(s.startswith("No score on wd08_walk: its normaliser is not resolved") for s in fs)
-    assert not any("wd08_walk" in s for s in fs if "IQM" in s or "scores" in s or "P(" in s)
+    scored = [s for s in fs if ("IQM" in s or "scores" in s) and not s.startswith("No score on")]
+    assert scored and not any("wd08_walk" in s for s in scored)
     page = doc.render(out, out.parent / "benchmark.md")
     n = page[page.index("### Normalisation") : page.index("## Results")]
     assert f"R_paper - R_stand > {stats.RESOLVE_SE:g} SE" in n and "not resolved on wd08_walk" in n

@@ -162,7 +162,12 @@ def test_an_unresolved_task_gets_no_score_and_no_aggregate_counts_it() -> None:
     res = stats.compute(cfg, recs, reps=100)
     alone = stats.iqm_ci(np.array([[1.5], [0.5], [1.2]]), reps=100)  # task a's scores alone
     assert res["iqm"]["nominal"]["cmaes"] == {**alone, "task_names": ["a"], "all_tasks": True}
-    assert res["improvement"]["nominal"]["cmaes"]["task_names"] == ["a"]
+    # the probability of improvement is rank-based per task: it needs no normaliser and counts
+    # b on raw returns (paper: 20 on a, 1.5 on b; cmaes above it in 2 of 3 runs on each), and
+    # walker, which runs b only, gets one too
+    poi = res["improvement"]["nominal"]
+    assert poi["cmaes"]["task_names"] == ["a", "b"] and poi["walker"]["task_names"] == ["b"]
+    assert poi["cmaes"]["p"] == pytest.approx(2 / 3) and poi["walker"]["p"] == 1.0
     assert res["profiles"]["contenders"]["cmaes"]["task_names"] == ["a"]
     assert set(res["per_task"]["nominal"]["b"]) == set() and "b" not in res["per_task_snapshots"]
     n = res["normalisation"]
