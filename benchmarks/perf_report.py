@@ -206,7 +206,9 @@ def controller_figures(repeats: int) -> dict[str, float]:
     return out
 
 
-ENV_IDS = {"walk": "AmosWD06-v1", "obstacles": "AmosWD06Obstacles-v0"}
+#: The envs of section 2 (``walk_v0``: the id issue 15's single-env target names) and PPO's.
+ENV_IDS = {"walk": "AmosWD06-v1", "walk_v0": "AmosWD06-v0", "obstacles": "AmosWD06Obstacles-v0"}
+PPO_ENV_ID = "AmosWD06-v1"
 
 
 def env_figures(steps: int, repeats: int) -> dict[str, float]:
@@ -308,7 +310,7 @@ def ppo_figures(warmup: int, steps: int, repeats: int, n_steps: int | None) -> t
     import amos_gym  # noqa: F401  (registers the ids)
 
     out, skipped = {}, {}
-    for key, env_id in (("amos", "AmosWD06-v1"), ("ant", "Ant-v5")):
+    for key, env_id in (("amos", PPO_ENV_ID), ("ant", "Ant-v5")):
         try:
             import gymnasium as gym
 
@@ -376,7 +378,7 @@ ROWS: dict[str, tuple[str, str, str]] = {
     "controller_b1024_us_per_row": ("controller, batch 1024, per row", "us", "best block"),
     **{
         f"env_{k}_{src}_{what}": (f"{label}: {name}, {src} actions", unit, "median")
-        for k, label in (("walk", "AmosWD06-v1"), ("obstacles", "AmosWD06Obstacles-v0"))
+        for k, label in ENV_IDS.items()
         for src in ("random", "paper")
         for what, name, unit in (
             ("gym_make_us", "`gym.make` env.step", "us"),
@@ -410,9 +412,9 @@ ROWS: dict[str, tuple[str, str, str]] = {
     "evolve_2_workers_evals_per_s": ("evolution, 2 workers", "evals/s", "median"),
     "evolve_1_workers_steps_per_s": ("evolution, 1 worker", "steps/s", "median"),
     "evolve_2_workers_steps_per_s": ("evolution, 2 workers", "steps/s", "median"),
-    "ppo_amos_steps_per_s": ("PPO learn, AmosWD06-v1", "steps/s", "median"),
+    "ppo_amos_steps_per_s": (f"PPO learn, {PPO_ENV_ID}", "steps/s", "median"),
     "ppo_ant_steps_per_s": ("PPO learn, Ant-v5", "steps/s", "median"),
-    "ppo_amos_train_share": ("PPO, AmosWD06-v1: share of time in updates", "", "median"),
+    "ppo_amos_train_share": (f"PPO, {PPO_ENV_ID}: share of time in updates", "", "median"),
     "ppo_ant_train_share": ("PPO, Ant-v5: share of time in updates", "", "median"),
     "ppo_batch4_steps_per_s": ("PPO learn, bench settings, batched env x4", "steps/s", "median"),
     "ppo_batch16_steps_per_s": ("PPO learn, bench settings, batched env x16", "steps/s", "median"),
@@ -509,7 +511,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", type=Path, default=None, help="write every figure as JSON here")
     args = ap.parse_args(argv)
     mode = "quick" if args.quick else "full"
-    s = {"mode": mode, **MODES[mode]}
+    s = {"mode": mode, **MODES[mode], "env_ids": ENV_IDS, "ppo_env_id": PPO_ENV_ID}
     t0 = time.perf_counter()
     started = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
     load_before = [round(x, 2) for x in os.getloadavg()]

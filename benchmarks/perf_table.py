@@ -18,7 +18,7 @@ ROWS: tuple[tuple[str, str, str, str], ...] = (
     ("controller_b1024_us_per_row", "controller, batch 1024, per row", "us", "best of 5 blocks"),
     (
         "env_walk_random_gym_make_us",
-        '`gym.make("AmosWD06-v0")` env.step, random actions',
+        '`gym.make("{walk}")` env.step, random actions',
         "us",
         "median, 7 x 300 steps",
     ),
@@ -32,7 +32,7 @@ ROWS: tuple[tuple[str, str, str, str], ...] = (
     ("env_walk_random_interleaved_ratio", "env.step / raw, random actions", "x", "interleaved"),
     (
         "env_walk_paper_gym_make_us",
-        "`AmosWD06-v0` env.step, the paper's forward gait",
+        "`{walk}` env.step, the paper's forward gait",
         "us",
         "median, 7 x 300 steps",
     ),
@@ -43,9 +43,11 @@ ROWS: tuple[tuple[str, str, str, str], ...] = (
         "median, 7 x 300 steps",
     ),
     ("env_walk_paper_ratio", "env.step / raw, the paper's gait", "x", "loops"),
+    ("env_walk_v0_random_ratio", "`{walk_v0}` env.step / raw, random actions", "x", "loops"),
+    ("env_walk_v0_paper_ratio", "`{walk_v0}` env.step / raw, the paper's gait", "x", "loops"),
     (
         "env_obstacles_random_ratio",
-        "`AmosWD06Obstacles-v0` env.step / raw, random actions",
+        "`{obstacles}` env.step / raw, random actions",
         "x",
         "loops",
     ),
@@ -125,7 +127,7 @@ ROWS: tuple[tuple[str, str, str, str], ...] = (
     ("evolve_2_workers_evals_per_s", "evolution, 2 workers", "evals/s", "median of 5 generations"),
     (
         "ppo_amos_steps_per_s",
-        "PPO defaults, `AmosWD06-v0`, 1 env (`DummyVecEnv`)",
+        "PPO defaults, `{ppo}`, 1 env (`DummyVecEnv`)",
         "steps/s",
         "median of 3 x 4096",
     ),
@@ -158,6 +160,18 @@ ROWS: tuple[tuple[str, str, str, str], ...] = (
 )
 
 
+#: The ids of reports written before ``perf_report`` recorded them (``settings["env_ids"]``).
+OLD_IDS = {"walk": "AmosWD06-v0", "obstacles": "AmosWD06Obstacles-v0", "ppo": "AmosWD06-v0"}
+
+
+def env_ids(report: dict[str, Any]) -> dict[str, str]:
+    """The env ids a report measured, by the keys its labels name (``{walk}``, ...)."""
+    s = report["settings"]
+    if "env_ids" not in s:
+        return OLD_IDS
+    return {**s["env_ids"], "ppo": s["ppo_env_id"]}
+
+
 def value(report: dict[str, Any], key: str) -> float | None:
     return report["figures"].get(key, report["ratios"].get(key))
 
@@ -177,9 +191,15 @@ def render(reports: list[dict[str, Any]]) -> str:
         f"| measurement | {runs} | unit | statistic |",
         "|---|" + "---:|" * len(reports) + "---|---|",
     ]
+    ids = env_ids(reports[0])
+    if any(env_ids(r) != ids for r in reports):
+        raise ValueError("the reports measured different env ids; render them apart")
     for key, label, unit, stat in ROWS:
-        vals = " | ".join(fmt(value(r, key), unit) for r in reports)
-        lines.append(f"| {label} | {vals} | {unit} | {stat} |")
+        vals = [value(r, key) for r in reports]
+        if all(v is None for v in vals):
+            continue  # a row the reports' version did not measure
+        cells = " | ".join(fmt(v, unit) for v in vals)
+        lines.append(f"| {label.format_map(ids)} | {cells} | {unit} | {stat} |")
     m = reports[0]["machine"]
     codes = ", ".join(sorted({r["machine"]["code"] for r in reports}))
     others = ", ".join(f"{r['contention'].get('others_cores', float('nan')):.2f}" for r in reports)
