@@ -199,15 +199,17 @@ def protocol(res: Mapping[str, Any]) -> list[str]:
     return lines + report.normalisation(res["statistics"])
 
 
-def reads(cfg: Mapping[str, Any], task: str, groups: Sequence[str]) -> str:
-    """What the paper's hand-set controller reads of the observation on ``task``:
-    :class:`~amos_gym.control.policies.SensorDrivenPolicy` (``controller: sensor``) the ``ir``
-    and ``ud`` groups, :class:`~amos_gym.control.policies.LocomotionPolicy` (a Table 1
-    pattern) nothing; with reflexes both add ``foot_contacts`` (and the backbone the front IR
-    of ``ir``)."""
+def reads(cfg: Mapping[str, Any], task: str, groups: Sequence[str],
+          contender: str = stats.UPPER) -> str:  # fmt: skip
+    """What a hand-set contender (``kind: paper``; by default ``paper``) reads of the
+    observation on ``task``: :class:`~amos_gym.control.policies.SensorDrivenPolicy`
+    (``controller: sensor``) the ``ir`` and ``ud`` groups,
+    :class:`~amos_gym.control.policies.LocomotionPolicy` (a Table 1 pattern) nothing; with
+    reflexes (the task's, else the contender's) both add ``foot_contacts`` (and the backbone the
+    front IR of ``ir``)."""
     t = cfg["tasks"][task]
-    paper = cfg["contenders"].get(stats.UPPER, {})
-    reflexes = t.get("reflexes", paper.get("reflexes", False))
+    own = cfg["contenders"].get(contender, {})
+    reflexes = t.get("reflexes", own.get("reflexes", False))
     read = ["ir", "ud"] if t["controller"] == "sensor" else []
     if reflexes:
         read.append("foot_contacts")
@@ -216,6 +218,13 @@ def reads(cfg: Mapping[str, Any], task: str, groups: Sequence[str]) -> str:
     cls = "SensorDrivenPolicy" if t["controller"] == "sensor" else "LocomotionPolicy"
     what = ", ".join(f"`{g}`" for g in read) or "nothing (its inputs are fixed)"
     return f"`{cls}` reads {what}"
+
+
+def hand_set(cfg: Mapping[str, Any], task: str, groups: Sequence[str]) -> str:
+    """:func:`reads` of every hand-set contender (``kind: paper``) that runs ``task``."""
+    names = [c for c, v in cfg["contenders"].items()
+             if v.get("kind") == "paper" and task in v.get("tasks", ())]  # fmt: skip
+    return "; ".join(f"`{c}`: {reads(cfg, task, groups, c)}" for c in names) or "-"
 
 
 def observations(cfg: Mapping[str, Any]) -> list[str]:
@@ -239,9 +248,9 @@ def observations(cfg: Mapping[str, Any]) -> list[str]:
             groups = ", ".join(f"`{k}` ({v.stop - v.start})" for k, v in struct.items())
         except Exception as e:  # the page still renders; it says why
             struct, groups = {}, f"(could not build the env: {type(e).__name__})"
-        rows.append([task, groups, reads(cfg, task, list(struct))])
+        rows.append([task, groups, hand_set(cfg, task, list(struct))])
     return lines + _table(["task", "learners: observation groups (size)",
-                           "the paper's controller"], rows)  # fmt: skip
+                           "the hand-set controllers (kind paper)"], rows)  # fmt: skip
 
 
 def render(results_dir: str | Path, out: str | Path, command: str | None = None) -> str:

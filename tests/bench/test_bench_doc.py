@@ -68,3 +68,11 @@ def test_sac_update_ratio() -> None:
     assert doc.update_ratio({"train_freq": [2, "step"], "gradient_steps": 4}).startswith("2 ")
     assert doc.reads({"tasks": {"o": {"controller": "sensor"}}, "contenders": {}}, "o", []) == (
         "`SensorDrivenPolicy` reads `ir`, `ud`")  # fmt: skip
+    # each hand-set contender by its own settings: the one with reflexes reads the contacts
+    cfg = {"tasks": {"r": {"controller": "forward"}},
+           "contenders": {"paper": {"kind": "paper", "tasks": ["r"]},
+                          "paper_reflexes": {"kind": "paper", "reflexes": "legs", "tasks": ["r"]},
+                          "ppo": {"kind": "ppo", "tasks": ["r"]}}}  # fmt: skip
+    assert doc.hand_set(cfg, "r", []) == (
+        "`paper`: `LocomotionPolicy` reads nothing (its inputs are fixed); `paper_reflexes`: "
+        "`LocomotionPolicy` reads `foot_contacts`")  # fmt: skip
