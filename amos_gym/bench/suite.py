@@ -14,7 +14,9 @@ walking episodes start at a heading uniform in [-pi, pi) and a position uniform 
 controllers' CPGs start at a phase seeded by the episode seed (``evaluation.phases``).
 Jobs run on ``workers`` processes. A run that stopped (Ctrl-C stops the running jobs at
 once) is resumed by running the same folder again: finished jobs are skipped, unfinished
-training continues from its checkpoint.
+training continues from its checkpoint. With a time limit (``amos bench --time-limit``) the
+run starts no job whose estimated training time (:func:`estimated_seconds`) would end after
+it, so a session of known length ends between jobs.
 
 Folder: ``config.yaml`` (resolved), ``train/<task>/<contender>/<seed>/`` (evolution run folders
 or RL training folders), ``eval/...``, then the report (:mod:`.report`).
@@ -26,7 +28,7 @@ import json
 import signal
 import time
 import traceback
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from multiprocessing import get_context
 from pathlib import Path
@@ -217,20 +219,43 @@ def _stop(pool: ProcessPoolExecutor) -> None:
         proc.join(10)
 
 
-def run(cfg: dict[str, Any], out: str | Path, progress: bool = True) -> list[tuple[Job, str]]:
+def estimated_seconds(cfg: dict[str, Any], job: Job) -> float:
+    """A job's estimated training seconds on one core (its budget over its kind's ``rate``, the
+    estimate that orders the jobs; 0 for the untrained ones). Its evaluation is not in it."""
+    return job_cost(cfg, job)[1]
+
+
+def run(
+    cfg: dict[str, Any],
+    out: str | Path,
+    progress: bool = True,
+    time_limit: float | None = None,
+    left: list[Job] | None = None,
+) -> list[tuple[Job, str]]:
     """Every job of ``cfg`` not yet done in ``out``; returns the failures (job, traceback). A
-    ``KeyboardInterrupt`` stops the running jobs and propagates (the folder resumes)."""
+    ``KeyboardInterrupt`` stops the running jobs and propagates (the folder resumes).
+
+    ``time_limit`` (seconds from now): start no job after it, nor one whose
+    :func:`estimated_seconds` would end after it; the running jobs finish. The jobs not started
+    are appended to ``left`` (a later ``--resume`` runs them): a session or a cluster
+    allocation of known length ends without cutting a job off half-way."""
     from tqdm import tqdm
 
     out = Path(out)
     todo = [j for j in jobs(cfg) if not j.eval_file(out).is_file()]
+    end = None if time_limit is None else time.monotonic() + float(time_limit)
+
+    def fits(job: Job) -> bool:
+        return end is None or time.monotonic() + estimated_seconds(cfg, job) <= end
+
     failures: list[tuple[Job, str]] = []
     bar = tqdm(total=len(jobs(cfg)), initial=len(jobs(cfg)) - len(todo), unit="job",
                desc=cfg["name"], disable=None if progress else True)  # fmt: skip
+    queue = list(todo)  # shortest first: once one does not fit, the later ones do not either
     try:
         if cfg["workers"] == 1:
-            for j in todo:
-                job, err = _worker(cfg, str(out), j)
+            while queue and fits(queue[0]):
+                job, err = _worker(cfg, str(out), queue.pop(0))
                 bar.update()
                 if err:
                     failures.append((job, err))
@@ -238,19 +263,27 @@ def run(cfg: dict[str, Any], out: str | Path, progress: bool = True) -> list[tup
             ctx = get_context("forkserver")
             pool = ProcessPoolExecutor(cfg["workers"], mp_context=ctx, initializer=_ignore_ctrl_c)
             try:
-                futs = [pool.submit(_worker, cfg, str(out), j) for j in todo]
-                for fut in as_completed(futs):
-                    job, err = fut.result()
-                    bar.set_postfix_str(f"{job.task}/{job.contender}/{job.tag}")
-                    bar.update()
-                    if err:
-                        failures.append((job, err))
+                running = set()
+                while queue or running:
+                    while queue and len(running) < cfg["workers"] and fits(queue[0]):
+                        running.add(pool.submit(_worker, cfg, str(out), queue.pop(0)))
+                    if not running:
+                        break  # what is left does not fit
+                    done, running = wait(running, return_when=FIRST_COMPLETED)
+                    for fut in done:
+                        job, err = fut.result()
+                        bar.set_postfix_str(f"{job.task}/{job.contender}/{job.tag}")
+                        bar.update()
+                        if err:
+                            failures.append((job, err))
             except BaseException:
                 _stop(pool)
                 raise
             pool.shutdown()
     finally:
         bar.close()
+    if left is not None:
+        left += queue
     return failures
 
 

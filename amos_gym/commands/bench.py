@@ -9,6 +9,7 @@ Exit status: 0 done, 1 a job failed (the others are reported), 2 a bad command o
 from __future__ import annotations
 
 import argparse
+import math
 import shlex
 import sys
 import time
@@ -28,6 +29,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--report-only", action="store_true",
                    help="write the report from the finished jobs, train nothing")  # fmt: skip
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--time-limit",
+        type=float,
+        metavar="MINUTES",
+        help="start no job after MINUTES, nor one whose estimated training time "
+        "would end after it (the running jobs finish; resume the rest later)",
+    )
 
 
 def _setup(args: argparse.Namespace) -> tuple[dict[str, Any], Path]:
@@ -79,6 +87,11 @@ def run(args: argparse.Namespace) -> int:
     from amos_gym.bench.config import ConfigError
 
     command = "amos bench " + shlex.join(sys.argv[2:]) if sys.argv[1:2] == ["bench"] else None
+    limit = args.time_limit
+    if limit is not None and not (math.isfinite(limit) and limit >= 0):
+        print(f"amos bench: error: --time-limit must be a number of minutes >= 0, got {limit}",
+              file=sys.stderr)  # fmt: skip
+        return 2
     try:
         cfg, out = _setup(args)
     except ConfigError as e:
@@ -94,9 +107,16 @@ def run(args: argparse.Namespace) -> int:
         print(f"{cfg['name']} (profile {cfg['profile']}): {n} jobs, budget {cfg['budget']:,} env "
               f"steps per training run, {cfg['workers']} workers -> {out}")  # fmt: skip
         t0 = time.perf_counter()
-        failures = [] if args.report_only else suite.run(cfg, out, progress=not args.quiet)
+        left: list[suite.Job] = []
+        seconds = None if limit is None else 60.0 * limit
+        failures = [] if args.report_only else suite.run(
+            cfg, out, progress=not args.quiet, time_limit=seconds, left=left)  # fmt: skip
         for job, err in failures:
             print(f"job {job.task}/{job.contender}/{job.tag} failed:\n{err}", file=sys.stderr)
+        if left:
+            print(f"amos bench: the time limit left {len(left)} jobs not started (the next: "
+                  f"{left[0].task}/{left[0].contender}/{left[0].tag}); resume with: amos bench "
+                  f"--resume {out}", file=sys.stderr)  # fmt: skip
         try:
             res = report.write(cfg, out, command)
         except FileNotFoundError as e:

@@ -444,6 +444,38 @@ def test_amos_bench_command_errors_name_the_problem(tmp_path: Path, capsys) -> N
     assert "budget: Input should be greater than or equal to 1" in capsys.readouterr().err
 
 
+def test_time_limit_starts_only_the_jobs_that_fit(tmp_path: Path, monkeypatch, capsys) -> None:
+    """``--time-limit``: the jobs whose estimate would end after it are not started (on the
+    process pool; the schedule runs in the main process, so its estimate can be set here), the
+    command says how many and how to resume, and the report holds the finished jobs."""
+    from amos_gym.bench import suite
+    from amos_gym.cli import main
+
+    (tmp_path / "RL").mkdir()
+    shutil.copy(RL / "ppo.yml", tmp_path / "RL" / "ppo.yml")
+    (tmp_path / "tiny.yaml").write_text(TINY)
+    out = tmp_path / "out"
+    monkeypatch.setattr(suite, "estimated_seconds", lambda cfg, job: 0.0 if job.seed is None
+                        else 1e9)  # fmt: skip
+    args = ["bench", str(tmp_path / "tiny.yaml"), "--out", str(out), "--quiet", "--workers", "2"]
+    assert main([*args, "--time-limit", "30"]) == 0
+    err = capsys.readouterr().err
+    assert "the time limit left 4 jobs not started" in err and f"--resume {out}" in err
+    done = sorted(p.relative_to(out / "eval").as_posix() for p in out.glob("eval/*/*/*.json"))
+    assert done == ["walk/paper/paper.json", "walk/stand/paper.json"]
+    assert not json.loads((out / "results.json").read_text())["complete"]
+    assert not list(out.glob("train/*/cmaes/*"))  # nothing started half-way
+    # the serial path stops the same way
+    left: list = []
+    cfg = yaml.safe_load((out / "config.yaml").read_text())
+    cfg["workers"] = 1
+    assert suite.run(cfg, out, progress=False, time_limit=30.0, left=left) == []
+    assert [(j.contender, j.seed) for j in left] == [
+        ("cmaes", 0), ("cmaes", 1), ("ppo", 0), ("ppo", 1)]  # shortest first  # fmt: skip
+    assert main(["bench", "--resume", str(out), "--time-limit", "-1"]) == 2
+    assert "--time-limit must be a number of minutes >= 0, got -1" in capsys.readouterr().err
+
+
 PAPERS = """
 name: papers
 workers: 1
