@@ -29,7 +29,8 @@ DESIGN = """\
 - The config is validated before anything runs (`amos_gym.bench.config.BenchConfig`, whose
   `model_json_schema()` is its schema): a misspelt key or env argument is an error that names
   its dotted path and the valid keys. A stopped run continues with `amos bench --resume DIR`,
-  the command that Ctrl-C prints.
+  the command that Ctrl-C prints; `--time-limit MINUTES` starts no job that its estimate says
+  would end after the limit, so a session ends between jobs.
 - Evolution (`cmaes`, `ens3`) runs through `evolve.api.evolve` (what `amos evolve` runs) and
   maximises the task return over its training episodes, as RL does; a run ends with the
   generation whose env steps reach its budget (the whole budget is used), each generation
@@ -74,7 +75,9 @@ DESIGN = """\
   normalised per task so that standing still (`stand`) scores 0 and the paper's controller at
   nominal 1; the interquartile mean over training seeds and tasks with 95 % stratified-bootstrap
   confidence intervals, performance profiles and the probability of improvement over the paper.
-  A finding is stated only where its interval shows it."""
+  A task is scored only where the paper's controller is resolvably above standing (the rule
+  under Normalisation); the aggregates leave the other tasks out and say so. A finding is
+  stated only where its interval shows it."""
 
 
 def _kv(d: Mapping[str, Any] | None) -> str:
@@ -194,23 +197,20 @@ def protocol(res: Mapping[str, Any]) -> list[str]:
               f"R_{norm['lower']}): R its mean held-out return, R_{norm['lower']} and "
               f"R_{norm['upper']} the mean returns of `{norm['lower']}` and `{norm['upper']}` at "
               "nominal, the same for every condition and snapshot:", ""]  # fmt: skip
-    lines += _table(["task", f"R_{norm['lower']}", f"R_{norm['upper']}"],
-                    [[t, f"{v['stand']:.2f}", f"{v['paper']:.2f}"]
-                     for t, v in norm["tasks"].items()])  # fmt: skip
-    if norm["unnormalised"]:
-        lines += ["", f"Not normalised (no record of both): {', '.join(norm['unnormalised'])}."]
-    return lines
+    return lines + report.normalisation(res["statistics"])
 
 
-def reads(cfg: Mapping[str, Any], task: str, groups: Sequence[str]) -> str:
-    """What the paper's hand-set controller reads of the observation on ``task``:
-    :class:`~amos_gym.control.policies.SensorDrivenPolicy` (``controller: sensor``) the ``ir``
-    and ``ud`` groups, :class:`~amos_gym.control.policies.LocomotionPolicy` (a Table 1
-    pattern) nothing; with reflexes both add ``foot_contacts`` (and the backbone the front IR
-    of ``ir``)."""
+def reads(cfg: Mapping[str, Any], task: str, groups: Sequence[str],
+          contender: str = stats.UPPER) -> str:  # fmt: skip
+    """What a hand-set contender (``kind: paper``; by default ``paper``) reads of the
+    observation on ``task``: :class:`~amos_gym.control.policies.SensorDrivenPolicy`
+    (``controller: sensor``) the ``ir`` and ``ud`` groups,
+    :class:`~amos_gym.control.policies.LocomotionPolicy` (a Table 1 pattern) nothing; with
+    reflexes (the task's, else the contender's) both add ``foot_contacts`` (and the backbone the
+    front IR of ``ir``)."""
     t = cfg["tasks"][task]
-    paper = cfg["contenders"].get(stats.UPPER, {})
-    reflexes = t.get("reflexes", paper.get("reflexes", False))
+    own = cfg["contenders"].get(contender, {})
+    reflexes = t.get("reflexes", own.get("reflexes", False))
     read = ["ir", "ud"] if t["controller"] == "sensor" else []
     if reflexes:
         read.append("foot_contacts")
@@ -219,6 +219,13 @@ def reads(cfg: Mapping[str, Any], task: str, groups: Sequence[str]) -> str:
     cls = "SensorDrivenPolicy" if t["controller"] == "sensor" else "LocomotionPolicy"
     what = ", ".join(f"`{g}`" for g in read) or "nothing (its inputs are fixed)"
     return f"`{cls}` reads {what}"
+
+
+def hand_set(cfg: Mapping[str, Any], task: str, groups: Sequence[str]) -> str:
+    """:func:`reads` of every hand-set contender (``kind: paper``) that runs ``task``."""
+    names = [c for c, v in cfg["contenders"].items()
+             if v.get("kind") == "paper" and task in v.get("tasks", ())]  # fmt: skip
+    return "; ".join(f"`{c}`: {reads(cfg, task, groups, c)}" for c in names) or "-"
 
 
 def observations(cfg: Mapping[str, Any]) -> list[str]:
@@ -242,9 +249,9 @@ def observations(cfg: Mapping[str, Any]) -> list[str]:
             groups = ", ".join(f"`{k}` ({v.stop - v.start})" for k, v in struct.items())
         except Exception as e:  # the page still renders; it says why
             struct, groups = {}, f"(could not build the env: {type(e).__name__})"
-        rows.append([task, groups, reads(cfg, task, list(struct))])
+        rows.append([task, groups, hand_set(cfg, task, list(struct))])
     return lines + _table(["task", "learners: observation groups (size)",
-                           "the paper's controller"], rows)  # fmt: skip
+                           "the hand-set controllers (kind paper)"], rows)  # fmt: skip
 
 
 def render(results_dir: str | Path, out: str | Path, command: str | None = None) -> str:
