@@ -449,7 +449,8 @@ def findings(st: Mapping[str, Any], min_seeds: int = MIN_SEEDS) -> list[str]:
                            f"{paper} shown (95 % CI contains it).")  # fmt: skip
     runs = {c: e["runs"] for c, e in st["iqm"].get("nominal", {}).items()}
     for cname, e in st["improvement"].get("nominal", {}).items():
-        if runs.get(cname, 0) < max(2, min_seeds):
+        # its own runs: the seeds with a record on every task it is over
+        if e.get("runs", runs.get(cname, 0)) < max(2, min_seeds):
             continue
         p, (lo, hi) = e["p"], e["ci"]
         on = f" on {', '.join(e['task_names'])}" if e.get("task_names") else ""

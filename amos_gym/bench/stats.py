@@ -433,7 +433,8 @@ def compute(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]], reps: int
                 x = s.values[:, [s.tasks.index(t) for t in shared]]
                 y = ref.values[:, [ref.tasks.index(t) for t in shared]]
                 res["improvement"][cond][c] = {**improvement_ci(x, y, reps, seed),
-                                               "task_names": shared}  # fmt: skip
+                                               "task_names": shared,
+                                               "runs": int(x.shape[0])}  # fmt: skip
         if cond == "nominal":  # per task at nominal only (the task tables): bootstraps cost
             res["per_task"][cond] = {
                 t: {c: {**iqm_ci(s.values[:, [k]], reps, seed), "seeds": s.seeds}

@@ -245,6 +245,11 @@ def test_findings_state_a_difference_only_where_the_ci_excludes_it() -> None:
     assert report.findings(st)[-1].endswith("no difference shown (95 % CI contains 0.5).")
     st["improvement"]["nominal"] = {"a": {"p": 0.9, "ci": [0.7, 1.0]}}
     assert "a improves on the paper" in report.findings(st)[-1]
+    # the probability's own runs count (the seeds with a record on all its tasks), not the IQM's
+    st["improvement"]["nominal"]["a"].update(runs=3, task_names=["t", "u"])
+    assert not any(s.startswith("P(a > paper)") for s in report.findings(st))
+    st["improvement"]["nominal"]["a"]["runs"] = 5
+    assert report.findings(st)[-1].startswith("P(a > paper) = 0.90 [0.70, 1.00] at nominal on t, u")
 
 
 def test_findings_compare_no_contender_with_fewer_than_five_seeds() -> None:
