@@ -397,6 +397,7 @@ def compute(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]], reps: int
             seed: int = 0) -> dict[str, Any]:  # fmt: skip
     """The ``statistics`` section of ``results.json`` (plain JSON types)."""
     norm = normalisers(cfg, recs)
+    agg = aggregated(cfg, norm)
     conds = list(dict.fromkeys(c for r in recs for c in r.get("conditions", {})))
     res: dict[str, Any] = {
         "reps": reps, "seed": seed, "confidence": CONFIDENCE,
@@ -404,10 +405,10 @@ def compute(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]], reps: int
                           "resolve_se": RESOLVE_SE, "tasks": norm,
                           "unnormalised": [t for t in cfg["tasks"] if t not in norm],
                           "unresolved": [t for t in norm if not is_resolved(norm[t])],
-                          "aggregated": aggregated(cfg, norm),
+                          "aggregated": agg,
                           # contenders with no task to aggregate over (no score matrix)
                           "no_aggregate": [c for c, v in cfg["contenders"].items()
-                                           if not set(v["tasks"]) & set(aggregated(cfg, norm))]},
+                                           if not set(v["tasks"]) & set(agg)]},
         "summary": summary(cfg, recs, norm),
         "scores": {}, "iqm": {}, "improvement": {}, "per_task": {}, "profiles": {},
         "snapshots": {}, "per_task_snapshots": {},

@@ -233,8 +233,9 @@ class WalkScenario(Scenario):
         k_yaw = np.exp(ew * ew * self._yaw[0])
         gate = (k_lin * k_yaw - first_row(state.base[sel])) / first_row(state.denom[sel])
         clipped = np.minimum(np.maximum(gate, 0.0), 1.0)
-        gate = np.where(first_row(state.moving[sel]), clipped, first_row(stepping))
-        out = np.array([k_lin, k_yaw, first_row(stepping), gate]).reshape(4, len(idx))
+        stepping = first_row(stepping)
+        gate = np.where(first_row(state.moving[sel]), clipped, stepping)
+        out = np.array([k_lin, k_yaw, stepping, gate]).reshape(4, len(idx))
         return dict(zip(_MEASURES, out, strict=True))
 
     def reward(self, state: WalkState, rows: Rows, idx: np.ndarray, info: Info, action):
