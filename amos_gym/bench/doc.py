@@ -104,6 +104,28 @@ def update_ratio(section: Mapping[str, Any]) -> str:
     return f"{int(grad) / (int(freq) * n_envs):g} ({grad} per {freq} steps x {n_envs} envs)"
 
 
+def starts_table(
+    starts: Sequence[Mapping[str, Any]], jobs: Sequence[Mapping[str, Any]]
+) -> list[str]:
+    """Every start of the run (``starts.json``) with its code, machine and the jobs that
+    finished under it (each job's ``run.start``; jobs from before that record are counted
+    apart)."""
+    under = [(j.get("run") or {}).get("start") for j in jobs]
+    rows = []
+    for k, s in enumerate(starts):
+        m = s.get("machine")
+        rows.append([k, s["time"], s["code_version"],
+                     f"{m['cpu']}, {m['cores']} cores" if m else "not recorded",
+                     under.count(k) if m else "not recorded"])  # fmt: skip
+    lines = _table(["start", "time (UTC)", "code", "machine", "jobs finished"], rows)
+    early = under.count(None)
+    if early:
+        lines += ["", f"{early} of the finished jobs ran before jobs recorded their start, "
+                  "times and machine (`run` in their eval record): the starts without a "
+                  "machine above."]  # fmt: skip
+    return lines
+
+
 def run_section(res: Mapping[str, Any], results_dir: str, command: str) -> list[str]:
     mc, st = res["machine"], res["statistics"]
     pkgs = ("numpy", "mujoco", "gymnasium", "torch", "stable-baselines3", "rliable")
@@ -115,8 +137,10 @@ def run_section(res: Mapping[str, Any], results_dir: str, command: str) -> list[
         "",
         f"- **Run**: `{res['command']}`" + (f", started {starts[0]['time']}" if starts else "")
         + (f", resumed {len(starts) - 1} times" if len(starts) > 1 else "") + ".",
-        f"- **Code**: {res['code_version']} (the commit the run started from; `starts.json`).",
-        f"- **Machine**: {mc['cpu']}, {mc['cores']} cores, Python {mc['python']}; {libs}.",
+        f"- **Code**: {res['code_version']} (the commit the run started from; every start's "
+        "below).",
+        f"- **Machine** (of the report): {mc['cpu']}, {mc['cores']} cores, Python "
+        f"{mc['python']}; {libs}.",
         f"- **Wall time**: {wall.get('training', 0):,.0f} s of training and "
         f"{wall.get('evaluation', 0):,.0f} s of evaluation, summed over the jobs.",
         f"- **Complete**: {'yes' if res['complete'] else 'no'}"
@@ -124,6 +148,8 @@ def run_section(res: Mapping[str, Any], results_dir: str, command: str) -> list[
            + ", ".join(res["missing_jobs"]) + ")") + ".",
         f"- **Statistics**: 95 % CIs from {st['reps']} bootstrap resamples (seed {st['seed']}).",
     ]  # fmt: skip
+    if starts:
+        lines += ["", *starts_table(starts, res.get("jobs") or [])]
     profile = (res.get("config") or {}).get("profile")
     if profile == "quick":
         lines += ["", "**This is the quick profile**: a smoke run of the pipeline with budgets of "

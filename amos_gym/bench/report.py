@@ -90,17 +90,23 @@ def machine() -> dict[str, Any]:
     return out
 
 
-def log_start(out: str | Path, command: str | None) -> None:
-    """Append this start (or resume) of a run to ``out/starts.json``: its time, command and
-    code version, so a report names the code that produced the numbers."""
+def now() -> str:
+    """The time now, UTC, ISO 8601 to the second (what every record of the run is stamped with)."""
     import datetime
 
+    return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+
+
+def log_start(out: str | Path, command: str | None) -> int:
+    """Append this start (or resume) of a run to ``out/starts.json``: its time, command, code
+    version and machine, so a report names the code and the machine that produced the numbers;
+    returns its index, which every job this start finishes records (``run.start``)."""
     path = Path(out) / "starts.json"
     starts = json.loads(path.read_text()) if path.is_file() else []
-    now = datetime.datetime.now(datetime.timezone.utc)  # datetime.UTC needs 3.11
-    starts.append({"time": now.isoformat(timespec="seconds"),
-                   "command": command, "code_version": code_version()})  # fmt: skip
+    starts.append({"time": now(), "command": command, "code_version": code_version(),
+                   "machine": {"cpu": cpu_model(), "cores": os.cpu_count()}})  # fmt: skip
     write_json(path, starts)
+    return len(starts) - 1
 
 
 # ---------------------------------------------------------------------------- the folder

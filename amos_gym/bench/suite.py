@@ -148,12 +148,19 @@ def _evaluated(ev: Any, task: Any, opts: list | None, phases: list | None) -> di
     }
 
 
-def run_job(cfg: dict[str, Any], out: str | Path, job: Job) -> dict[str, Any]:
-    """Train and evaluate one job; writes and returns its eval record."""
+def run_job(
+    cfg: dict[str, Any], out: str | Path, job: Job, start: int | None = None
+) -> dict[str, Any]:
+    """Train and evaluate one job; writes and returns its eval record. Its ``run`` entry says
+    when the job began and finished (UTC) and under which start of the run (``start``: the
+    index in ``starts.json``, whose entry names the code version and machine)."""
+    from amos_gym.bench.report import now
+
     out = Path(out)
     path = job.eval_file(out)
     if path.is_file():
         return json.loads(path.read_text())
+    began = now()
     trained = train(cfg, out, job)
     f = kind_of(cfg, job.contender).evaluator(cfg, job, out)
     t = cfg["tasks"][job.task]
@@ -184,16 +191,19 @@ def run_job(cfg: dict[str, Any], out: str | Path, job: Job) -> dict[str, Any]:
         ev = sampled(task, seeds, opts, phases)
         record["sampled"] = {"torch_seed": SAMPLED_SEED, **_evaluated(ev, task, opts, phases)}
     record["eval_wall_time"] = round(time.perf_counter() - t0, 3)
+    record["run"] = {"start": start, "began": began, "finished": now()}
     write_json(path, record)
     return record
 
 
-def _worker(cfg: dict[str, Any], out: str, job: Job) -> tuple[Job, str | None]:
+def _worker(
+    cfg: dict[str, Any], out: str, job: Job, start: int | None = None
+) -> tuple[Job, str | None]:
     import torch
 
     torch.set_num_threads(1)  # one job per core: the workers are the parallelism
     try:
-        run_job(cfg, out, job)
+        run_job(cfg, out, job, start)
         return job, None
     except Exception:  # one failed job must not lose the others; reported at the end
         return job, traceback.format_exc()
@@ -231,6 +241,7 @@ def run(
     progress: bool = True,
     time_limit: float | None = None,
     left: list[Job] | None = None,
+    start: int | None = None,
 ) -> list[tuple[Job, str]]:
     """Every job of ``cfg`` not yet done in ``out``; returns the failures (job, traceback). A
     ``KeyboardInterrupt`` stops the running jobs and propagates (the folder resumes).
@@ -238,7 +249,8 @@ def run(
     ``time_limit`` (seconds from now): start no job after it, nor one whose
     :func:`estimated_seconds` would end after it; the running jobs finish. The jobs not started
     are appended to ``left`` (a later ``--resume`` runs them): a session or a cluster
-    allocation of known length ends without cutting a job off half-way."""
+    allocation of known length ends without cutting a job off half-way. ``start``: this
+    start's index in ``starts.json`` (:func:`.report.log_start`), recorded by every job."""
     from tqdm import tqdm
 
     out = Path(out)
@@ -255,7 +267,7 @@ def run(
     try:
         if cfg["workers"] == 1:
             while queue and fits(queue[0]):
-                job, err = _worker(cfg, str(out), queue.pop(0))
+                job, err = _worker(cfg, str(out), queue.pop(0), start)
                 bar.update()
                 if err:
                     failures.append((job, err))
@@ -266,7 +278,7 @@ def run(
                 running = set()
                 while queue or running:
                     while queue and len(running) < cfg["workers"] and fits(queue[0]):
-                        running.add(pool.submit(_worker, cfg, str(out), queue.pop(0)))
+                        running.add(pool.submit(_worker, cfg, str(out), queue.pop(0), start))
                     if not running:
                         break  # what is left does not fit
                     done, running = wait(running, return_when=FIRST_COMPLETED)

@@ -101,8 +101,7 @@ def run(args: argparse.Namespace) -> int:
         print("amos bench: interrupted before anything ran", file=sys.stderr)
         return 130
     try:
-        if not args.report_only:
-            report.log_start(out, command)
+        start = None if args.report_only else report.log_start(out, command)
         n = len(suite.jobs(cfg))
         print(f"{cfg['name']} (profile {cfg['profile']}): {n} jobs, budget {cfg['budget']:,} env "
               f"steps per training run, {cfg['workers']} workers -> {out}")  # fmt: skip
@@ -110,7 +109,8 @@ def run(args: argparse.Namespace) -> int:
         left: list[suite.Job] = []
         seconds = None if limit is None else 60.0 * limit
         failures = [] if args.report_only else suite.run(
-            cfg, out, progress=not args.quiet, time_limit=seconds, left=left)  # fmt: skip
+            cfg, out, progress=not args.quiet, time_limit=seconds, left=left,
+            start=start)  # fmt: skip
         for job, err in failures:
             print(f"job {job.task}/{job.contender}/{job.tag} failed:\n{err}", file=sys.stderr)
         if left:

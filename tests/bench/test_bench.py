@@ -498,11 +498,11 @@ def test_ctrl_c_says_what_was_saved_and_how_to_resume(tmp_path: Path, monkeypatc
     real = suite.run_job
     calls = []
 
-    def ctrl_c_on_the_second_job(cfg, out_, job):
+    def ctrl_c_on_the_second_job(cfg, out_, job, start=None):
         calls.append(job)
         if len(calls) == 2:
             raise KeyboardInterrupt
-        return real(cfg, out_, job)
+        return real(cfg, out_, job, start)
 
     monkeypatch.setattr(suite, "run_job", ctrl_c_on_the_second_job)
     assert main(["bench", str(tmp_path / "papers.yaml"), "--out", str(out), "--quiet"]) == 130
@@ -517,3 +517,12 @@ def test_ctrl_c_says_what_was_saved_and_how_to_resume(tmp_path: Path, monkeypatc
     monkeypatch.setattr(suite, "run_job", real)
     assert main(["bench", "--resume", str(out), "--quiet"]) == 0
     assert json.loads((out / "results.json").read_text())["complete"]
+    # every job names the start it finished under, whose entry names the code and the machine
+    starts = json.loads((out / "starts.json").read_text())
+    assert len(starts) == 2
+    assert all(s["machine"]["cores"] >= 1 and s["code_version"] for s in starts)
+    runs = {r["contender"]: r["run"] for r in suite.records(out)}
+    assert runs[first.contender]["start"] == 0
+    assert sorted(r["start"] for r in runs.values()) == [0, 1, 1]
+    assert runs[first.contender]["finished"] <= starts[1]["time"]
+    assert all(starts[r["start"]]["time"] <= r["began"] <= r["finished"] for r in runs.values())

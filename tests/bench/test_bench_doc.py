@@ -76,3 +76,17 @@ def test_sac_update_ratio() -> None:
     assert doc.hand_set(cfg, "r", []) == (
         "`paper`: `LocomotionPolicy` reads nothing (its inputs are fixed); `paper_reflexes`: "
         "`LocomotionPolicy` reads `foot_contacts`")  # fmt: skip
+
+
+def test_starts_table_counts_each_starts_jobs() -> None:
+    m = {"cpu": "CPU X", "cores": 2}
+    starts = [{"time": "t0", "code_version": "aaa"},
+              {"time": "t1", "code_version": "bbb", "machine": m},
+              {"time": "t2", "code_version": "ccc", "machine": m}]  # fmt: skip
+    jobs = [{}, {}, {"run": {"start": 1}}, {"run": {"start": 2}}, {"run": {"start": 2}}]
+    lines = doc.starts_table(starts, jobs)
+    assert lines[2:5] == ["| 0 | t0 | aaa | not recorded | not recorded |",
+                          "| 1 | t1 | bbb | CPU X, 2 cores | 1 |",
+                          "| 2 | t2 | ccc | CPU X, 2 cores | 2 |"]  # fmt: skip
+    assert lines[-1].startswith("2 of the finished jobs ran before jobs recorded their start")
+    assert doc.starts_table(starts, jobs[2:])[-1] == "| 2 | t2 | ccc | CPU X, 2 cores | 2 |"
