@@ -29,8 +29,10 @@ DESIGN = """\
 - The config is validated before anything runs (`amos_gym.bench.config.BenchConfig`, whose
   `model_json_schema()` is its schema): a misspelt key or env argument is an error that names
   its dotted path and the valid keys. A stopped run continues with `amos bench --resume DIR`,
-  the command that Ctrl-C prints; `--time-limit MINUTES` starts no job that its estimate says
-  would end after the limit, so a session ends between jobs.
+  the command that Ctrl-C prints; `--time-limit MINUTES` starts no job that its estimate (the
+  wall time of the run's finished jobs of its task and contender, else its kind's rate) says
+  would end after the limit, so a session ends between jobs. Each start of the run is
+  recorded with its code version and machine, and each job with its start and times.
 - Evolution (`cmaes`, `ens3`) runs through `evolve.api.evolve` (what `amos evolve` runs) and
   maximises the task return over its training episodes, as RL does; a run ends with the
   generation whose env steps reach its budget (the whole budget is used), each generation

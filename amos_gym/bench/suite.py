@@ -15,8 +15,9 @@ controllers' CPGs start at a phase seeded by the episode seed (``evaluation.phas
 Jobs run on ``workers`` processes. A run that stopped (Ctrl-C stops the running jobs at
 once) is resumed by running the same folder again: finished jobs are skipped, unfinished
 training continues from its checkpoint. With a time limit (``amos bench --time-limit``) the
-run starts no job whose estimated training time (:func:`estimated_seconds`) would end after
-it, so a session of known length ends between jobs.
+run starts no job whose estimated time (:func:`estimated_seconds`: the wall time of the run's
+finished jobs of the same task and contender, else the training time its kind's rate gives)
+would end after it, so a session of known length ends between jobs.
 
 Folder: ``config.yaml`` (resolved), ``train/<task>/<contender>/<seed>/`` (evolution run folders
 or RL training folders), ``eval/...``, then the report (:mod:`.report`).
@@ -229,9 +230,17 @@ def _stop(pool: ProcessPoolExecutor) -> None:
         proc.join(10)
 
 
-def estimated_seconds(cfg: dict[str, Any], job: Job) -> float:
-    """A job's estimated training seconds on one core (its budget over its kind's ``rate``, the
-    estimate that orders the jobs; 0 for the untrained ones). Its evaluation is not in it."""
+def estimated_seconds(cfg: dict[str, Any], job: Job, out: str | Path | None = None) -> float:
+    """A job's estimated wall seconds. Where ``out`` holds finished jobs of its task and
+    contender: the longest of their wall times (training and evaluation, as recorded). Else its
+    training on one core (its budget over its kind's ``rate``, the estimate that orders the
+    jobs; 0 for the untrained ones), which leaves out its evaluation."""
+    if out is not None:
+        same = [r for r in records(out) if (r["task"], r["contender"]) == (job.task, job.contender)]
+        walls = [(r.get("training") or {}).get("wall_time", 0.0) + r.get("eval_wall_time", 0.0)
+                 for r in same]  # fmt: skip
+        if walls:
+            return float(max(walls))
     return job_cost(cfg, job)[1]
 
 
@@ -247,7 +256,8 @@ def run(
     ``KeyboardInterrupt`` stops the running jobs and propagates (the folder resumes).
 
     ``time_limit`` (seconds from now): start no job after it, nor one whose
-    :func:`estimated_seconds` would end after it; the running jobs finish. The jobs not started
+    :func:`estimated_seconds` (from this run's finished jobs where it has some) would end after
+    it, but a later, shorter one that fits; the running jobs finish. The jobs not started
     are appended to ``left`` (a later ``--resume`` runs them): a session or a cluster
     allocation of known length ends without cutting a job off half-way. ``start``: this
     start's index in ``starts.json`` (:func:`.report.log_start`), recorded by every job."""
@@ -257,17 +267,21 @@ def run(
     todo = [j for j in jobs(cfg) if not j.eval_file(out).is_file()]
     end = None if time_limit is None else time.monotonic() + float(time_limit)
 
-    def fits(job: Job) -> bool:
-        return end is None or time.monotonic() + estimated_seconds(cfg, job) <= end
+    def take() -> Job | None:
+        """The first queued job that fits in the time left (removed from the queue)."""
+        for i, job in enumerate(queue):
+            if end is None or time.monotonic() + estimated_seconds(cfg, job, out) <= end:
+                return queue.pop(i)
+        return None
 
     failures: list[tuple[Job, str]] = []
     bar = tqdm(total=len(jobs(cfg)), initial=len(jobs(cfg)) - len(todo), unit="job",
                desc=cfg["name"], disable=None if progress else True)  # fmt: skip
-    queue = list(todo)  # shortest first: once one does not fit, the later ones do not either
+    queue = list(todo)  # shortest first
     try:
         if cfg["workers"] == 1:
-            while queue and fits(queue[0]):
-                job, err = _worker(cfg, str(out), queue.pop(0), start)
+            while (job := take()) is not None:
+                job, err = _worker(cfg, str(out), job, start)
                 bar.update()
                 if err:
                     failures.append((job, err))
@@ -277,8 +291,8 @@ def run(
             try:
                 running = set()
                 while queue or running:
-                    while queue and len(running) < cfg["workers"] and fits(queue[0]):
-                        running.add(pool.submit(_worker, cfg, str(out), queue.pop(0), start))
+                    while len(running) < cfg["workers"] and (job := take()) is not None:
+                        running.add(pool.submit(_worker, cfg, str(out), job, start))
                     if not running:
                         break  # what is left does not fit
                     done, running = wait(running, return_when=FIRST_COMPLETED)

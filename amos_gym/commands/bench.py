@@ -33,8 +33,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--time-limit",
         type=float,
         metavar="MINUTES",
-        help="start no job after MINUTES, nor one whose estimated training time "
-        "would end after it (the running jobs finish; resume the rest later)",
+        help="start no job after MINUTES, nor one whose estimated time (the run's finished "
+        "jobs of its task and contender, else its kind's rate) would end after it (the "
+        "running jobs finish; resume the rest later)",
     )
 
 

@@ -455,8 +455,8 @@ def test_time_limit_starts_only_the_jobs_that_fit(tmp_path: Path, monkeypatch, c
     shutil.copy(RL / "ppo.yml", tmp_path / "RL" / "ppo.yml")
     (tmp_path / "tiny.yaml").write_text(TINY)
     out = tmp_path / "out"
-    monkeypatch.setattr(suite, "estimated_seconds", lambda cfg, job: 0.0 if job.seed is None
-                        else 1e9)  # fmt: skip
+    monkeypatch.setattr(suite, "estimated_seconds", lambda cfg, job, out=None: 0.0
+                        if job.seed is None else 1e9)  # fmt: skip
     args = ["bench", str(tmp_path / "tiny.yaml"), "--out", str(out), "--quiet", "--workers", "2"]
     assert main([*args, "--time-limit", "30"]) == 0
     err = capsys.readouterr().err
@@ -474,6 +474,49 @@ def test_time_limit_starts_only_the_jobs_that_fit(tmp_path: Path, monkeypatch, c
         ("cmaes", 0), ("cmaes", 1), ("ppo", 0), ("ppo", 1)]  # shortest first  # fmt: skip
     assert main(["bench", "--resume", str(out), "--time-limit", "-1"]) == 2
     assert "--time-limit must be a number of minutes >= 0, got -1" in capsys.readouterr().err
+
+
+def test_estimate_reads_the_runs_finished_jobs_and_a_shorter_job_fills_the_time(
+    tmp_path: Path, monkeypatch
+) -> None:
+    """The estimate of a job is the longest recorded wall time (training + evaluation) of its
+    task and contender's finished jobs, else its kind's rate; a queued job that does not fit
+    lets a later one that does start."""
+    from amos_gym.bench import suite
+    from amos_gym.bench.contenders import job_cost
+
+    (tmp_path / "RL").mkdir()
+    shutil.copy(RL / "ppo.yml", tmp_path / "RL" / "ppo.yml")
+    (tmp_path / "tiny.yaml").write_text(TINY)
+    cfg = load_config(tmp_path / "tiny.yaml")
+    out = tmp_path / "out"
+    for seed, train, ev in ((0, 10.0, 5.0), (1, 20.0, 2.0)):
+        rec = {"task": "walk", "contender": "ppo", "seed": seed,
+               "training": {"wall_time": train}, "eval_wall_time": ev}  # fmt: skip
+        (out / "eval" / "walk" / "ppo").mkdir(parents=True, exist_ok=True)
+        (out / "eval" / "walk" / "ppo" / f"seed{seed}.json").write_text(json.dumps(rec))
+    assert suite.estimated_seconds(cfg, suite.Job("walk", "ppo", 2), out) == 22.0
+    cmaes = suite.Job("walk", "cmaes", 0)
+    assert suite.estimated_seconds(cfg, cmaes, out) == job_cost(cfg, cmaes)[1] > 0
+    ppo2 = suite.Job("walk", "ppo", 2)
+    assert suite.estimated_seconds(cfg, ppo2) == job_cost(cfg, ppo2)[1] != 22.0  # no folder
+    # cmaes (queued first: shortest by rate) does not fit; the ppo jobs after it do
+    shutil.rmtree(out / "eval")
+    ran: list = []
+    monkeypatch.setattr(suite, "estimated_seconds", lambda c, job, o=None: 1e9
+                        if job.contender == "cmaes" else 0.0)  # fmt: skip
+
+    def worker(c, o, job, start):
+        ran.append(job)
+        return job, None
+
+    monkeypatch.setattr(suite, "_worker", worker)
+    cfg["workers"] = 1
+    left: list = []
+    assert suite.run(cfg, out, progress=False, time_limit=30.0, left=left) == []
+    assert [(j.contender, j.seed) for j in ran] == [
+        ("stand", None), ("paper", None), ("ppo", 0), ("ppo", 1)]  # fmt: skip
+    assert [(j.contender, j.seed) for j in left] == [("cmaes", 0), ("cmaes", 1)]
 
 
 PAPERS = """
