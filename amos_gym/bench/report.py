@@ -497,6 +497,20 @@ def _legend_outside(fig: Any, axes: Any) -> None:
                    bbox_to_anchor=(1.0, 0.5), fontsize=8, frameon=False)  # fmt: skip
 
 
+def _count_axis(ax: Any) -> None:
+    """Readable large counts on the x axis: at most 5 ticks, 100k and 1M rather than 100000."""
+    from matplotlib.ticker import EngFormatter, MaxNLocator
+
+    ax.xaxis.set_major_locator(MaxNLocator(5))
+    ax.xaxis.set_major_formatter(EngFormatter(sep=""))
+
+
+def _titled(fig: Any, title: str) -> None:
+    """The figure's title above its panels (room kept for it, however tall the figure)."""
+    fig.suptitle(title)
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.25 / fig.get_figheight()))
+
+
 def _panels(n: int, w: float = 4.6, h: float = 3.4) -> tuple[Any, Any]:
     import matplotlib.pyplot as plt
 
@@ -538,9 +552,9 @@ def learning_curves_figure(cfg: Mapping[str, Any], st: Mapping[str, Any],
                 ax.axhline(e["conditions"]["nominal"]["episode_return"]["mean"], ls="--", lw=1,
                            color=colour[cname], label=f"{cname} (held-out)")  # fmt: skip
         ax.set(title=task, xlabel="env steps", ylabel="training episode return")
+        _count_axis(ax)
     _legend_outside(fig, axes)
-    fig.suptitle("Learning curves (evolution: generation best; RL: rolling mean of 10 episodes)")
-    fig.tight_layout()
+    _titled(fig, "Learning curves (evolution: generation best; RL: rolling mean of 10 episodes)")
     return fig
 
 
@@ -565,9 +579,9 @@ def iqm_over_figure(cfg: Mapping[str, Any], st: Mapping[str, Any],
         ax.set(title=task, ylabel="normalised score IQM (95 % CI)",
                xlabel={"env_steps": "env steps", "cpu_time": "training CPU time (s)"}.get(
                    x, "training wall time (s)"))  # fmt: skip
+        _count_axis(ax)
     _legend_outside(fig, axes)
-    fig.suptitle("Score IQM over training seeds at the snapshots (band: 95 % bootstrap CI)")
-    fig.tight_layout()
+    _titled(fig, "Score IQM over training seeds at the snapshots (band: 95 % bootstrap CI)")
     return fig
 
 
@@ -591,8 +605,7 @@ def iqm_figure(cfg: Mapping[str, Any], st: Mapping[str, Any]) -> Any:
         _intervals(ax, names, st["iqm"][cond], colour)
         ax.axvline(1, color="k", ls="--", lw=0.8)
         ax.set(title=cond, xlabel="normalised score IQM")
-    fig.suptitle("IQM of the normalised score (bar: 95 % CI; dashed: the paper at nominal)")
-    fig.tight_layout()
+    _titled(fig, "IQM of the normalised score (bar: 95 % CI; dashed: the paper at nominal)")
     return fig
 
 
@@ -626,8 +639,7 @@ def improvement_figure(cfg: Mapping[str, Any], st: Mapping[str, Any]) -> Any:
         _intervals(ax, list(est), est, colour, key="p")
         ax.axvline(0.5, color="k", ls="--", lw=0.8)
         ax.set(title=cond, xlabel="P(contender > paper)", xlim=(-0.02, 1.02))
-    fig.suptitle("Probability of improvement over the paper (bar: 95 % CI)")
-    fig.tight_layout()
+    _titled(fig, "Probability of improvement over the paper (bar: 95 % CI)")
     return fig
 
 
@@ -638,7 +650,7 @@ def speed_figure(cfg: Mapping[str, Any], st: Mapping[str, Any]) -> Any:
 
     summ, colour = st["summary"], _colours(cfg)
     tasks, names = [t for t in cfg["tasks"] if summ.get(t)], list(cfg["contenders"])
-    fig, ax = plt.subplots(figsize=(1.2 * len(names) * len(tasks) / 2 + 3, 3.6))
+    fig, ax = plt.subplots(figsize=(0.3 * len(names) * len(tasks) + 3, 3.6))
     width = 0.8 / max(len(names), 1)
     for i, cname in enumerate(names):
         xs, ms, ss = [], [], []
@@ -648,7 +660,8 @@ def speed_figure(cfg: Mapping[str, Any], st: Mapping[str, Any]) -> Any:
                 xs.append(k + i * width)
                 ms.append(100 * v["forward_velocity"]["mean"])
                 ss.append(100 * np.nan_to_num(v["forward_velocity"]["std"]))
-        ax.bar(xs, ms, width, yerr=ss, color=colour[cname], label=cname, capsize=2)
+        if xs:  # a contender with no finished job gets no legend entry
+            ax.bar(xs, ms, width, yerr=ss, color=colour[cname], label=cname, capsize=2)
     for k, task in enumerate(tasks):
         sp = (cfg["tasks"][task].get("paper") or {}).get("speed")
         if sp:
@@ -680,8 +693,7 @@ def robustness_figure(cfg: Mapping[str, Any], st: Mapping[str, Any]) -> Any:
         ax.set_xticks(range(len(conds)), conds, rotation=60, ha="right", fontsize=7)
         ax.set(title=task, ylabel="task return (held-out)")
     _legend_outside(fig, axes)
-    fig.suptitle("Robustness: one condition changed at a time from the task's nominal")
-    fig.tight_layout()
+    _titled(fig, "Robustness: one condition changed at a time from the task's nominal")
     return fig
 
 
