@@ -230,18 +230,18 @@ def _stop(pool: ProcessPoolExecutor) -> None:
         proc.join(10)
 
 
-def estimated_seconds(cfg: dict[str, Any], job: Job, out: str | Path | None = None) -> float:
-    """A job's estimated wall seconds. Where ``out`` holds finished jobs of its task and
-    contender: the longest of their wall times (training and evaluation, as recorded). Else its
-    training on one core (its budget over its kind's ``rate``, the estimate that orders the
-    jobs; 0 for the untrained ones), which leaves out its evaluation."""
-    if out is not None:
-        same = [r for r in records(out) if (r["task"], r["contender"]) == (job.task, job.contender)]
-        walls = [(r.get("training") or {}).get("wall_time", 0.0) + r.get("eval_wall_time", 0.0)
-                 for r in same]  # fmt: skip
-        if walls:
-            return float(max(walls))
-    return job_cost(cfg, job)[1]
+def estimated_seconds(
+    cfg: dict[str, Any], job: Job, done: list[dict[str, Any]] | None = None
+) -> float:
+    """A job's estimated wall seconds. Where ``done`` (the run's eval records, :func:`records`)
+    holds finished jobs of its task and contender: the longest of their wall times (training and
+    evaluation, as recorded). Else its training on one core (its budget over its kind's
+    ``rate``, the estimate that orders the jobs; 0 for the untrained ones), which leaves out its
+    evaluation."""
+    same = [r for r in done or () if (r["task"], r["contender"]) == (job.task, job.contender)]
+    walls = [(r.get("training") or {}).get("wall_time", 0.0) + r.get("eval_wall_time", 0.0)
+             for r in same]  # fmt: skip
+    return float(max(walls)) if walls else job_cost(cfg, job)[1]
 
 
 def run(
@@ -269,8 +269,11 @@ def run(
 
     def take() -> Job | None:
         """The first queued job that fits in the time left (removed from the queue)."""
+        if end is None:
+            return queue.pop(0) if queue else None
+        done = records(out)
         for i, job in enumerate(queue):
-            if end is None or time.monotonic() + estimated_seconds(cfg, job, out) <= end:
+            if time.monotonic() + estimated_seconds(cfg, job, done) <= end:
                 return queue.pop(i)
         return None
 

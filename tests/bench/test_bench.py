@@ -495,9 +495,10 @@ def test_estimate_reads_the_runs_finished_jobs_and_a_shorter_job_fills_the_time(
                "training": {"wall_time": train}, "eval_wall_time": ev}  # fmt: skip
         (out / "eval" / "walk" / "ppo").mkdir(parents=True, exist_ok=True)
         (out / "eval" / "walk" / "ppo" / f"seed{seed}.json").write_text(json.dumps(rec))
-    assert suite.estimated_seconds(cfg, suite.Job("walk", "ppo", 2), out) == 22.0
+    done = suite.records(out)
+    assert suite.estimated_seconds(cfg, suite.Job("walk", "ppo", 2), done) == 22.0
     cmaes = suite.Job("walk", "cmaes", 0)
-    assert suite.estimated_seconds(cfg, cmaes, out) == job_cost(cfg, cmaes)[1] > 0
+    assert suite.estimated_seconds(cfg, cmaes, done) == job_cost(cfg, cmaes)[1] > 0
     ppo2 = suite.Job("walk", "ppo", 2)
     assert suite.estimated_seconds(cfg, ppo2) == job_cost(cfg, ppo2)[1] != 22.0  # no folder
     # cmaes (queued first: shortest by rate) does not fit; the ppo jobs after it do
