@@ -223,6 +223,12 @@ def _pm(e: Mapping[str, Any] | None, scale: float = 1.0, fmt: str = "{:.2f}") ->
     return f"{_f(e['mean'] * scale, fmt)} ± {_f(e['std'] * scale, fmt)}"
 
 
+def _snapshot_cell(e: Mapping[str, Any] | None, tasks: list[str]) -> str:
+    """A snapshot's IQM cell; one over fewer tasks than its row (``tasks``) names them."""
+    fewer = e is not None and sorted(e["task_names"]) != tasks
+    return _ci(e) + (f" (on {', '.join(sorted(e['task_names']))} only)" if fewer else "")
+
+
 def _row_name(cfg: Mapping[str, Any], cname: str) -> str:
     return cname
 
@@ -287,8 +293,8 @@ def table(cfg: Mapping[str, Any], st: Mapping[str, Any]) -> str:
                   "|" + "---|" * (len(budgets) + 2)]  # fmt: skip
         for cname, v in snaps.items():
             tasks = sorted({t for e in v.values() for t in e["task_names"]})
-            lines.append(f"| {cname} | " + " | ".join(_ci(v.get(str(b))) for b in budgets)
-                         + f" | {', '.join(tasks)} |")  # fmt: skip
+            lines.append(f"| {cname} | " + " | ".join(_snapshot_cell(v.get(str(b)), tasks)
+                         for b in budgets) + f" | {', '.join(tasks)} |")  # fmt: skip
         lines.append("")
     conds = list(st["iqm"])
     if conds:

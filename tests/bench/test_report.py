@@ -264,3 +264,13 @@ def test_findings_compare_no_contender_with_fewer_than_five_seeds() -> None:
     assert out == ("a's IQM 1.46 [1.33, 1.59] at nominal on t rests on 2 training seeds, fewer "
                    "than 5: no comparison stated.")  # fmt: skip
     assert "above" in report.findings(st, min_seeds=2)[0]
+
+
+def test_a_snapshot_cell_over_fewer_tasks_names_them() -> None:
+    from amos_gym.bench import report
+
+    e = {"iqm": 1.7, "ci": [1.6, 1.8], "task_names": ["wd06_walk"]}
+    assert report._snapshot_cell(e, ["wd06_walk"]) == "1.70 [1.60, 1.80]"
+    assert report._snapshot_cell(e, ["wd06_walk", "wd08_walk"]) == (
+        "1.70 [1.60, 1.80] (on wd06_walk only)")  # fmt: skip
+    assert report._snapshot_cell(None, ["wd06_walk"]) == "-"
