@@ -3,11 +3,12 @@
 A record (a checkpoint, ``best.json``, ``progress.csv``, a benchmark job) is written next to
 its place, synced to disk and renamed into place, so that a run killed at any point leaves
 the old file or the new one, never half of one. :func:`code_version` is the version of the
-code that a record or a generated document names.
+code that a record or a generated document names, :func:`now` the time it is stamped with.
 """
 
 from __future__ import annotations
 
+import datetime
 import json
 import os
 import subprocess
@@ -37,6 +38,11 @@ def atomic_write(path: str | Path, data: bytes | str) -> None:
 def write_json(path: str | Path, data: Any, indent: int | None = 1) -> None:
     """``data`` as JSON at ``path``, atomically."""
     atomic_write(path, json.dumps(data, indent=indent))
+
+
+def now() -> str:
+    """The time now, UTC, ISO 8601 to the second: what a record's times are stamped with."""
+    return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
 
 
 def code_version() -> str:

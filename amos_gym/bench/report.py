@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from amos_gym.bench import stats
-from amos_gym.records import atomic_write, code_version, write_json
+from amos_gym.records import atomic_write, code_version, now, write_json
 
 #: ``results.json``'s format version: 2 adds ``statistics`` (``results``: the summary, ddof 1);
 #: 3 the normalisers' gap, its standard error and ``resolved`` (unresolved tasks unscored).
@@ -88,13 +88,6 @@ def machine() -> dict[str, Any]:
         except metadata.PackageNotFoundError:
             pass
     return out
-
-
-def now() -> str:
-    """The time now, UTC, ISO 8601 to the second (what every record of the run is stamped with)."""
-    import datetime
-
-    return datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
 
 
 def log_start(out: str | Path, command: str | None) -> int:

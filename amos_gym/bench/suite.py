@@ -39,7 +39,7 @@ import numpy as np
 
 from amos_gym.bench.conditions import conditions, key
 from amos_gym.bench.contenders import OBJECTIVE, SAMPLED_SEED, job_cost, kind_of
-from amos_gym.records import write_json
+from amos_gym.records import now, write_json
 
 #: Metrics kept per episode (names of :data:`amos_gym.rollout.metrics.METRICS`).
 METRICS = ("episode_return", "forward_velocity", "distance", "cost_of_transport", "fell",
@@ -155,8 +155,6 @@ def run_job(
     """Train and evaluate one job; writes and returns its eval record. Its ``run`` entry says
     when the job began and finished (UTC) and under which start of the run (``start``: the
     index in ``starts.json``, whose entry names the code version and machine)."""
-    from amos_gym.bench.report import now
-
     out = Path(out)
     path = job.eval_file(out)
     if path.is_file():
