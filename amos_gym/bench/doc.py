@@ -72,7 +72,9 @@ DESIGN = """\
   episode), mean forward speed, cost of transport (positive work over m g distance), falls (the
   UD reading past its threshold), collision events (contacts with an obstacle that start), stuck
   time (seconds inside a sliding window in which the trunk stays within a small radius), ground
-  covered, progress (rough terrain), and the environment steps and wall time of training.
+  covered, progress (rough terrain: the trunk's final x over the task's episode length, so an
+  episode that ends early, off the lane, keeps only the x it reached, while its speed is the
+  mean over the steps it ran), and the environment steps and wall time of training.
 - Statistics (`amos_gym.bench.stats`, after Agarwal et al. 2021, with `rliable`): scores
   normalised per task so that standing still (`stand`) scores 0 and the paper's controller at
   nominal 1; the interquartile mean over training seeds and tasks with 95 % stratified-bootstrap

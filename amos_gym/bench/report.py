@@ -46,7 +46,7 @@ COLUMNS: dict[str, tuple[str, float, str]] = {
     "collision_events": ("collisions", 1.0, "{:.1f}"),
     "stuck_time": ("stuck (s)", 1.0, "{:.1f}"),
     "ground_covered": ("ground covered", 1.0, "{:.2f}"),
-    "progress": ("progress", 1.0, "{:.2f}"),
+    "progress": ("progress (cm/s)", 100.0, "{:.2f}"),
 }
 
 #: The figures :func:`write` draws, by file stem.
