@@ -78,10 +78,12 @@ DESIGN = """\
 - Statistics (`amos_gym.bench.stats`, after Agarwal et al. 2021, with `rliable`): scores
   normalised per task so that standing still (`stand`) scores 0 and the paper's controller at
   nominal 1; the interquartile mean over training seeds and tasks with 95 % stratified-bootstrap
-  confidence intervals, performance profiles and the probability of improvement over the paper.
-  A task is scored only where the paper's controller is resolvably above standing (the rule
-  under Normalisation); the aggregates leave the other tasks out and say so. A finding is
-  stated only where its interval shows it."""
+  confidence intervals, performance profiles and the probability of improvement over the paper;
+  at each snapshot, the IQM against the paper's 1 and, at equal env steps, the probability of
+  improvement of each evolution contender over each RL one (raw returns, both sides' seeds
+  resampled). A task is scored only where the paper's controller is resolvably above standing
+  (the rule under Normalisation); the aggregates leave the other tasks out and say so. A
+  finding is stated only where its interval shows it."""
 
 
 def _kv(d: Mapping[str, Any] | None) -> str:

@@ -289,6 +289,19 @@ def table(cfg: Mapping[str, Any], st: Mapping[str, Any]) -> str:
             lines.append(f"| {cname} | " + " | ".join(_snapshot_cell(v.get(str(b)), tasks)
                          for b in budgets) + f" | {', '.join(tasks)} |")  # fmt: skip
         lines.append("")
+    pairs = st.get("snapshot_pairs") or []
+    if pairs:
+        lines += ["### Evolution against RL at equal env steps: P(X > Y) [95 % CI] at each "
+                  "snapshot", "", "On the raw nominal returns of the tasks both have at that "
+                  "snapshot (per task the fraction of seed pairs where X's return is above "
+                  "Y's, averaged over tasks); the CI resamples both contenders' training seeds.",
+                  "", "| env steps | X | Y | P(X > Y) [95 % CI] | seeds (X, Y) | tasks |",
+                  "|---|---|---|---|---|---|"]  # fmt: skip
+        for e in pairs:
+            seeds, p = f"{e['runs'][0]}, {e['runs'][1]}", _ci({"p": e["p"], "ci": e["ci"]})
+            lines.append(f"| {e['budget']:,} | {e['x']} | {e['y']} | {p} | {seeds} | "
+                         f"{', '.join(e['task_names'])} |")  # fmt: skip
+        lines.append("")
     conds = list(st["iqm"])
     if conds:
         lines += ["### Robustness: score IQM [95 % CI] over tasks under each condition", "",
@@ -415,7 +428,9 @@ MIN_SEEDS = 5
 def findings(st: Mapping[str, Any], min_seeds: int = MIN_SEEDS) -> list[str]:
     """The findings as sentences, each from an interval of ``st``: a difference from the
     paper's score (1 at nominal; its own score under another condition) or from probability 0.5
-    only where the 95 % CI excludes it, "no difference shown" where it contains it. Untrained
+    only where the 95 % CI excludes it, "no difference shown" where it contains it; the same at
+    each snapshot budget (the learning-curve study), and for evolution against RL there
+    (:func:`.stats.snapshot_pairs`: from probability 0.5). Untrained
     contenders (one run) have no interval: their sentences (at nominal) state the score and no
     comparison; a contender with fewer than ``min_seeds`` training seeds (a run not finished)
     gets its estimate and no comparison. A task whose normaliser is not resolved has no score:
@@ -464,6 +479,38 @@ def findings(st: Mapping[str, Any], min_seeds: int = MIN_SEEDS) -> list[str]:
             out.append(f"{est}: {cname} improves on the paper (95 % CI above 0.5).")
         elif hi < 0.5:
             out.append(f"{est}: the paper improves on {cname} (95 % CI below 0.5).")
+        else:
+            out.append(f"{est}: no difference shown (95 % CI contains 0.5).")
+    snaps = st.get("snapshots") or {}
+    for b in sorted({int(b) for v in snaps.values() for b in v}):
+        for cname, v in snaps.items():
+            e = v.get(str(b))
+            if e is None or e["runs"] < 2:
+                continue
+            v, (lo, hi) = e["iqm"], e["ci"]
+            head = f"At {b:,} env steps, {cname}'s IQM {v:.2f} [{lo:.2f}, {hi:.2f}] at nominal on "
+            on = ", ".join(e["task_names"])
+            if e["runs"] < min_seeds:
+                out.append(f"{head}{on} rests on {e['runs']} training seeds, fewer than "
+                           f"{min_seeds}: no comparison stated.")  # fmt: skip
+            elif lo > 1.0:
+                out.append(f"{head}{on} is above the paper's 1 (95 % CI excludes it).")
+            elif hi < 1.0:
+                out.append(f"{head}{on} is below the paper's 1 (95 % CI excludes it).")
+            else:
+                out.append(f"{head}{on}: no difference from the paper's 1 shown (95 % CI "
+                           "contains it).")  # fmt: skip
+    for e in st.get("snapshot_pairs") or []:
+        x, y, p, (lo, hi) = e["x"], e["y"], e["p"], e["ci"]
+        est = (f"At {e['budget']:,} env steps, P({x} > {y}) = {p:.2f} [{lo:.2f}, {hi:.2f}] at "
+               f"nominal on {', '.join(e['task_names'])}")  # fmt: skip
+        if min(e["runs"]) < min_seeds:
+            out.append(f"{est} rests on {min(e['runs'])} training seeds of one of them, fewer "
+                       f"than {min_seeds}: no comparison stated.")  # fmt: skip
+        elif lo > 0.5:
+            out.append(f"{est}: {x} improves on {y} (95 % CI above 0.5).")
+        elif hi < 0.5:
+            out.append(f"{est}: {y} improves on {x} (95 % CI below 0.5).")
         else:
             out.append(f"{est}: no difference shown (95 % CI contains 0.5).")
     norm = st.get("normalisation") or {}

@@ -34,6 +34,9 @@
   uncertainty over training seeds only: the paper's episode-to-episode spread is not in it (it
   is in the tables, over episodes). :func:`improvement` computes the same number as rliable
   (``tests/bench/test_stats.py``) without its per-resample SciPy call.
+- **Evolution against RL at equal env steps** (:func:`snapshot_pairs`): at each snapshot
+  budget, the probability of improvement of every evolution contender over every RL one, on
+  the raw returns of the tasks both have there, with both contenders' runs resampled.
 - **Mean +- std**: over training seeds (``ddof = 1``) of each job's mean over its episodes; an
   untrained contender's spread is the std over its episodes (``ddof = 1``), marked
   ``over: episodes``.
@@ -393,6 +396,32 @@ def summary(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]],
     return out
 
 
+def snapshot_pairs(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]],
+                   norm: Mapping[str, Any], budgets: Sequence[int], reps: int = 2000,
+                   seed: int = 0) -> list[dict[str, Any]]:  # fmt: skip
+    """Evolution against RL at equal env steps: for every snapshot budget, every evolution
+    contender X and RL contender Y with a snapshot there, ``P(X > Y)`` (:func:`improvement_ci`,
+    both matrices resampled) on the raw nominal returns of the tasks both have at that budget
+    (rank-based per task, so it needs no normaliser and counts every task)."""
+    raw = {t: {"stand": 0.0, "paper": 1.0} for t in norm}
+    evo = [c for c in cfg["contenders"] if family(cfg, c) == "evolution"]
+    rl = [c for c in cfg["contenders"] if family(cfg, c) == "rl"]
+    out = []
+    for b in budgets:
+        sc = scores(cfg, recs, raw, "nominal", budget=b)
+        for x in (c for c in evo if c in sc):
+            for y in (c for c in rl if c in sc):
+                shared = [t for t in sc[x].tasks if t in sc[y].tasks]
+                if not shared:
+                    continue
+                vx = sc[x].values[:, [sc[x].tasks.index(t) for t in shared]]
+                vy = sc[y].values[:, [sc[y].tasks.index(t) for t in shared]]
+                out.append({"budget": int(b), "x": x, "y": y,
+                            **improvement_ci(vx, vy, reps, seed), "task_names": shared,
+                            "runs": [int(vx.shape[0]), int(vy.shape[0])]})  # fmt: skip
+    return out
+
+
 def compute(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]], reps: int = 2000,
             seed: int = 0) -> dict[str, Any]:  # fmt: skip
     """The ``statistics`` section of ``results.json`` (plain JSON types)."""
@@ -411,7 +440,7 @@ def compute(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]], reps: int
                                            if not set(v["tasks"]) & set(agg)]},
         "summary": summary(cfg, recs, norm),
         "scores": {}, "iqm": {}, "improvement": {}, "per_task": {}, "profiles": {},
-        "snapshots": {}, "per_task_snapshots": {},
+        "snapshots": {}, "per_task_snapshots": {}, "snapshot_pairs": [],
     }  # fmt: skip
     for cond in conds:
         sc = scores(cfg, recs, norm, cond)
@@ -455,6 +484,7 @@ def compute(cfg: Mapping[str, Any], recs: Sequence[Mapping[str, Any]], reps: int
                 "task_names": s.tasks,
                 "all_tasks": s.all_tasks,
             }
+    res["snapshot_pairs"] = snapshot_pairs(cfg, recs, norm, budgets, reps, seed)
     jobs = by_job(recs)
     for task in cfg["tasks"]:
         if not is_resolved(norm.get(task)):

@@ -155,6 +155,21 @@ def test_report_writes_tables_statistics_and_figures(folder) -> None:
         assert s in text, s
     assert "cmaes's IQM" in text and "is above the paper's 1 at nominal" in text
     assert "ppo's IQM" in text and "is below the paper's 1 at nominal" in text
+    # the learning-curve study: each snapshot against the paper, and evolution against RL
+    pairs = {(e["budget"], e["x"], e["y"]): e for e in st["snapshot_pairs"]}
+    assert set(pairs) == {(b, "cmaes", "ppo") for b in SNAPSHOTS}
+    for e in pairs.values():  # cmaes's returns are above ppo's on every task and seed
+        assert e["p"] == 1.0 and e["runs"] == [5, 5] and e["task_names"] == list(TASKS)
+    assert "### Evolution against RL at equal env steps" in text
+    assert "| 100,000 | cmaes | ppo | 1.00 [1.00, 1.00] | 5, 5 | wd06_walk, wd08_walk |" in text
+    assert ("At 100,000 env steps, P(cmaes > ppo) = 1.00 [1.00, 1.00] at nominal on wd06_walk, "
+            "wd08_walk: cmaes improves on ppo (95 % CI above 0.5).") in res["findings"]  # fmt: skip
+    # a third of the way to its final return at 100k (below the paper), above it at 300k
+    at = {b: [f for f in res["findings"] if f.startswith(f"At {b:,} env steps, cmaes's IQM")]
+          for b in SNAPSHOTS}  # fmt: skip
+    assert len(at[100_000]) == 1 and at[100_000][0].endswith("is below the paper's 1 (95 % CI "
+                                                             "excludes it).")  # fmt: skip
+    assert len(at[300_000]) == 1 and "is above the paper's 1" in at[300_000][0]
 
 
 def test_report_survives_a_partial_run(folder) -> None:
@@ -264,6 +279,31 @@ def test_findings_compare_no_contender_with_fewer_than_five_seeds() -> None:
     assert out == ("a's IQM 1.46 [1.33, 1.59] at nominal on t rests on 2 training seeds, fewer "
                    "than 5: no comparison stated.")  # fmt: skip
     assert "above" in report.findings(st, min_seeds=2)[0]
+
+
+def test_findings_on_evolution_against_rl_at_a_snapshot() -> None:
+    """P(X > Y) at equal env steps states a winner only where its CI excludes 0.5, and no
+    comparison where either side has fewer than five seeds."""
+    from amos_gym.bench import report
+
+    def pair(p: float, lo: float, hi: float, runs: tuple[int, int] = (5, 5)) -> dict[str, Any]:
+        return {"budget": 100_000, "x": "evo", "y": "rl", "p": p, "ci": [lo, hi],
+                "runs": list(runs), "task_names": ["t", "u"]}  # fmt: skip
+
+    st = {"iqm": {}, "improvement": {}, "snapshot_pairs": [pair(0.2, 0.1, 0.35)]}
+    (s,) = report.findings(st)
+    assert s == ("At 100,000 env steps, P(evo > rl) = 0.20 [0.10, 0.35] at nominal on t, u: rl "
+                 "improves on evo (95 % CI below 0.5).")  # fmt: skip
+    st["snapshot_pairs"] = [pair(0.6, 0.45, 0.8)]
+    assert report.findings(st)[0].endswith("no difference shown (95 % CI contains 0.5).")
+    st["snapshot_pairs"] = [pair(1.0, 1.0, 1.0, runs=(5, 2))]
+    assert report.findings(st)[0].endswith("rests on 2 training seeds of one of them, fewer than "
+                                           "5: no comparison stated.")  # fmt: skip
+    st = {"iqm": {}, "improvement": {}, "snapshots": {"rl": {"300000": {
+        "iqm": 0.56, "ci": [0.48, 0.65], "runs": 5, "task_names": ["t"]}}}}  # fmt: skip
+    assert report.findings(st) == [
+        "At 300,000 env steps, rl's IQM 0.56 [0.48, 0.65] at nominal on t is below the paper's 1 "
+        "(95 % CI excludes it)."]  # fmt: skip
 
 
 def test_a_snapshot_cell_over_fewer_tasks_names_them() -> None:
