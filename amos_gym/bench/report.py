@@ -421,6 +421,13 @@ def _tasks_phrase(e: Mapping[str, Any]) -> str:
                                          " (the tasks it runs)")  # fmt: skip
 
 
+def _side(lo: float, hi: float, ref: float) -> int:
+    """1 where a 95 % CI lies above ``ref``, -1 below, 0 where it contains it, all three as
+    printed (2 decimals): a bound that prints as the reference never makes a difference."""
+    lo, hi, ref = round(lo, 2), round(hi, 2), round(ref, 2)
+    return 1 if lo > ref else -1 if hi < ref else 0
+
+
 #: Training seeds a contender needs before a finding compares it (the field's minimum).
 MIN_SEEDS = 5
 
@@ -458,10 +465,10 @@ def findings(st: Mapping[str, Any], min_seeds: int = MIN_SEEDS) -> list[str]:
                            "stated.")  # fmt: skip
                 continue
             paper = f"the paper's {ref:.2f}" if cond != "nominal" else "the paper's 1"
-            if lo > ref:
+            if _side(lo, hi, ref) > 0:
                 out.append(f"{cname}'s {est} is above {paper} {where} on {_tasks_phrase(e)} "
                            "(95 % CI excludes it).")  # fmt: skip
-            elif hi < ref:
+            elif _side(lo, hi, ref) < 0:
                 out.append(f"{cname}'s {est} is below {paper} {where} on {_tasks_phrase(e)} "
                            "(95 % CI excludes it).")  # fmt: skip
             else:
@@ -475,9 +482,9 @@ def findings(st: Mapping[str, Any], min_seeds: int = MIN_SEEDS) -> list[str]:
         p, (lo, hi) = e["p"], e["ci"]
         on = f" on {', '.join(e['task_names'])}" if e.get("task_names") else ""
         est = f"P({cname} > paper) = {p:.2f} [{lo:.2f}, {hi:.2f}] at nominal{on}"
-        if lo > 0.5:
+        if _side(lo, hi, 0.5) > 0:
             out.append(f"{est}: {cname} improves on the paper (95 % CI above 0.5).")
-        elif hi < 0.5:
+        elif _side(lo, hi, 0.5) < 0:
             out.append(f"{est}: the paper improves on {cname} (95 % CI below 0.5).")
         else:
             out.append(f"{est}: no difference shown (95 % CI contains 0.5).")
@@ -493,9 +500,9 @@ def findings(st: Mapping[str, Any], min_seeds: int = MIN_SEEDS) -> list[str]:
             if e["runs"] < min_seeds:
                 out.append(f"{head}{on} rests on {e['runs']} training seeds, fewer than "
                            f"{min_seeds}: no comparison stated.")  # fmt: skip
-            elif lo > 1.0:
+            elif _side(lo, hi, 1.0) > 0:
                 out.append(f"{head}{on} is above the paper's 1 (95 % CI excludes it).")
-            elif hi < 1.0:
+            elif _side(lo, hi, 1.0) < 0:
                 out.append(f"{head}{on} is below the paper's 1 (95 % CI excludes it).")
             else:
                 out.append(f"{head}{on}: no difference from the paper's 1 shown (95 % CI "
@@ -507,9 +514,9 @@ def findings(st: Mapping[str, Any], min_seeds: int = MIN_SEEDS) -> list[str]:
         if min(e["runs"]) < min_seeds:
             out.append(f"{est} rests on {min(e['runs'])} training seeds of one of them, fewer "
                        f"than {min_seeds}: no comparison stated.")  # fmt: skip
-        elif lo > 0.5:
+        elif _side(lo, hi, 0.5) > 0:
             out.append(f"{est}: {x} improves on {y} (95 % CI above 0.5).")
-        elif hi < 0.5:
+        elif _side(lo, hi, 0.5) < 0:
             out.append(f"{est}: {y} improves on {x} (95 % CI below 0.5).")
         else:
             out.append(f"{est}: no difference shown (95 % CI contains 0.5).")

@@ -296,6 +296,10 @@ def test_findings_on_evolution_against_rl_at_a_snapshot() -> None:
                  "improves on evo (95 % CI below 0.5).")  # fmt: skip
     st["snapshot_pairs"] = [pair(0.6, 0.45, 0.8)]
     assert report.findings(st)[0].endswith("no difference shown (95 % CI contains 0.5).")
+    # a bound that prints as 0.50 does not exclude 0.5
+    st["snapshot_pairs"] = [pair(0.37, 0.26, 0.4999)]
+    assert report.findings(st)[0].endswith("[0.26, 0.50] at nominal on t, u: no difference shown "
+                                           "(95 % CI contains 0.5).")  # fmt: skip
     st["snapshot_pairs"] = [pair(1.0, 1.0, 1.0, runs=(5, 2))]
     assert report.findings(st)[0].endswith("rests on 2 training seeds of one of them, fewer than "
                                            "5: no comparison stated.")  # fmt: skip
