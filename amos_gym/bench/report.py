@@ -626,7 +626,10 @@ def iqm_over_figure(cfg: Mapping[str, Any], st: Mapping[str, Any],
             m = np.array([r["iqm"] for r in rows])
             lo, hi = np.array([r["ci"] for r in rows]).T
             ax.plot(xs, m, "-o", ms=3, color=colour[cname], label=cname)
-            ax.fill_between(xs, lo, hi, color=colour[cname], alpha=0.2, lw=0)
+            if len(xs) > 1:
+                ax.fill_between(xs, lo, hi, color=colour[cname], alpha=0.2, lw=0)
+            else:  # one snapshot (a budget at the first one): its CI as an error bar
+                ax.errorbar(xs, m, yerr=[m - lo, hi - m], color=colour[cname], capsize=3, lw=1)
         ax.axhline(1, color="k", ls="--", lw=0.8, label="paper (nominal) = 1")
         ax.axhline(0, color="0.5", ls=":", lw=0.8, label="stand = 0")
         ax.set(title=task, ylabel="normalised score IQM (95 % CI)",
@@ -634,7 +637,7 @@ def iqm_over_figure(cfg: Mapping[str, Any], st: Mapping[str, Any],
                    x, "training wall time (s)"))  # fmt: skip
         _count_axis(ax)
     _legend_outside(fig, axes)
-    _titled(fig, "Score IQM over training seeds at the snapshots (band: 95 % bootstrap CI)")
+    _titled(fig, "Score IQM over training seeds at the snapshots (band or bar: 95 % bootstrap CI)")
     return fig
 
 
