@@ -428,6 +428,16 @@ def _side(lo: float, hi: float, ref: float) -> int:
     return 1 if lo > ref else -1 if hi < ref else 0
 
 
+def _improvement_sentence(est: str, x: str, y: str, lo: float, hi: float) -> str:
+    """``est`` (a P(x > y) with its CI) and what its CI shows against probability 0.5."""
+    side = _side(lo, hi, 0.5)
+    if side > 0:
+        return f"{est}: {x} improves on {y} (95 % CI above 0.5)."
+    if side < 0:
+        return f"{est}: {y} improves on {x} (95 % CI below 0.5)."
+    return f"{est}: no difference shown (95 % CI contains 0.5)."
+
+
 #: Training seeds a contender needs before a finding compares it (the field's minimum).
 MIN_SEEDS = 5
 
@@ -482,12 +492,7 @@ def findings(st: Mapping[str, Any], min_seeds: int = MIN_SEEDS) -> list[str]:
         p, (lo, hi) = e["p"], e["ci"]
         on = f" on {', '.join(e['task_names'])}" if e.get("task_names") else ""
         est = f"P({cname} > paper) = {p:.2f} [{lo:.2f}, {hi:.2f}] at nominal{on}"
-        if _side(lo, hi, 0.5) > 0:
-            out.append(f"{est}: {cname} improves on the paper (95 % CI above 0.5).")
-        elif _side(lo, hi, 0.5) < 0:
-            out.append(f"{est}: the paper improves on {cname} (95 % CI below 0.5).")
-        else:
-            out.append(f"{est}: no difference shown (95 % CI contains 0.5).")
+        out.append(_improvement_sentence(est, cname, "the paper", lo, hi))
     snaps = st.get("snapshots") or {}
     for b in sorted({int(b) for v in snaps.values() for b in v}):
         for cname, v in snaps.items():
@@ -514,12 +519,8 @@ def findings(st: Mapping[str, Any], min_seeds: int = MIN_SEEDS) -> list[str]:
         if min(e["runs"]) < min_seeds:
             out.append(f"{est} rests on {min(e['runs'])} training seeds of one of them, fewer "
                        f"than {min_seeds}: no comparison stated.")  # fmt: skip
-        elif _side(lo, hi, 0.5) > 0:
-            out.append(f"{est}: {x} improves on {y} (95 % CI above 0.5).")
-        elif _side(lo, hi, 0.5) < 0:
-            out.append(f"{est}: {y} improves on {x} (95 % CI below 0.5).")
         else:
-            out.append(f"{est}: no difference shown (95 % CI contains 0.5).")
+            out.append(_improvement_sentence(est, x, y, lo, hi))
     norm = st.get("normalisation") or {}
     for task in norm.get("unresolved", []):
         v, k = norm["tasks"][task], norm["resolve_se"]
