@@ -494,13 +494,13 @@ def findings(st: Mapping[str, Any], min_seeds: int = MIN_SEEDS) -> list[str]:
         est = f"P({cname} > paper) = {p:.2f} [{lo:.2f}, {hi:.2f}] at nominal{on}"
         out.append(_improvement_sentence(est, cname, "the paper", lo, hi))
     snaps = st.get("snapshots") or {}
-    for b in sorted({int(b) for v in snaps.values() for b in v}):
-        for cname, v in snaps.items():
-            e = v.get(str(b))
+    for b in sorted({int(b) for per in snaps.values() for b in per}):
+        for cname, per in snaps.items():
+            e = per.get(str(b))
             if e is None or e["runs"] < 2:
                 continue
-            v, (lo, hi) = e["iqm"], e["ci"]
-            head = f"At {b:,} env steps, {cname}'s IQM {v:.2f} [{lo:.2f}, {hi:.2f}] at nominal on "
+            m, (lo, hi) = e["iqm"], e["ci"]
+            head = f"At {b:,} env steps, {cname}'s IQM {m:.2f} [{lo:.2f}, {hi:.2f}] at nominal on "
             on = ", ".join(e["task_names"])
             if e["runs"] < min_seeds:
                 out.append(f"{head}{on} rests on {e['runs']} training seeds, fewer than "
